@@ -20,8 +20,9 @@ where only the squeeze term remains):
 This is w * sigma * f of MODEL.md with sigma = K * w. The functions are written so that the
 same code runs on complex arguments (the complex-step derivative :func:`capone_g_grad_cs`,
 exact to rounding); the Jacobian uses the equally exact, cheaper forward-mode derivative
-:func:`capone_g_grad`. ``atan2`` is replaced by an ``arctan``
-whose branch is chosen from the real parts.
+:func:`capone_g_grad`. No trigonometric function of alpha is evaluated:
+cos(alpha) = -a/r and sin(alpha) = -b/r, which are also analytic for the complex step
+(at the exact centre a = b = 0 a purely imaginary step gives the directional limit).
 
 Time may be physical (s) or scaled (t / t_s); ``dX``, ``dY`` and ``w`` must use the same
 time unit, and the force is then K/t_s * g.
@@ -36,31 +37,6 @@ CSTEP = 1e-30   # complex-step size (any tiny value works: no subtraction error)
 
 
 @nb.njit(cache=True)
-def _angle(a, b):
-    """atan2(b, a) for real or complex a, b (branch from the real parts)."""
-    ar = a.real
-    br = b.real
-    if ar == 0.0 and br == 0.0:
-        # exactly at the origin (only reached by a complex step from it): the direction
-        # of the perturbation decides the branch; the force is O(r), so this is exact.
-        return math.atan2(b.imag, a.imag) + 0.0 * a
-    if abs(ar) >= abs(br):
-        th = np.arctan(b / a)
-        if ar < 0.0:
-            if br >= 0.0:
-                th = th + PI
-            else:
-                th = th - PI
-    else:
-        th = -np.arctan(a / b)
-        if br > 0.0:
-            th = th + 0.5 * PI
-        else:
-            th = th - 0.5 * PI
-    return th
-
-
-@nb.njit(cache=True)
 def capone_g(X, Y, dX, dY, w):
     """Weighted short-bearing force (gx, gy) = w * f; see module docstring (dimensionless)."""
     a = w * X - 2.0 * dY
@@ -69,9 +45,10 @@ def capone_g(X, Y, dX, dY, w):
     if r2.real == 0.0 and r2.imag == 0.0:
         return 0.0 * X, 0.0 * Y
     r = np.sqrt(r2)
-    alpha = _angle(a, b) - PI
-    ca = np.cos(alpha)
-    sa = np.sin(alpha)
+    # alpha = atan2(b, a) - pi, so cos(alpha) = -a/r and sin(alpha) = -b/r (no trig; the
+    # same expressions are analytic for the complex step)
+    ca = -a / r
+    sa = -b / r
     e2 = 1.0 - X * X - Y * Y
     s = np.sqrt(e2)
     u = Y * ca - X * sa
@@ -129,9 +106,9 @@ def capone_g_grad(X, Y, dX, dY, w, grad):
     if r2 == 0.0:
         return capone_g_grad_cs(X, Y, dX, dY, w, grad)
     r = np.sqrt(r2)
-    alpha = _angle(a, b) - PI
-    ca = np.cos(alpha)
-    sa = np.sin(alpha)
+    ir = 1.0 / r
+    ca = -a * ir          # cos(alpha), alpha = atan2(b, a) - pi
+    sa = -b * ir          # sin(alpha)
     e2 = 1.0 - X * X - Y * Y
     s = np.sqrt(e2)
     u = Y * ca - X * sa
@@ -160,7 +137,7 @@ def capone_g_grad(X, Y, dX, dY, w, grad):
         tw = 1.0 if m == 4 else 0.0
         ta = w * tX + tw * X - 2.0 * tdY
         tb = w * tY + tw * Y + 2.0 * tdX
-        tr = (a * ta + b * tb) / r
+        tr = (a * ta + b * tb) * ir
         tal = (a * tb - b * ta) * ir2
         tca = -sa * tal
         tsa = ca * tal

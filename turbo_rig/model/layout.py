@@ -35,6 +35,7 @@ H_LS = 24           # length scale L = C_i + C_o, m
 H_NRING = 25
 H_O_LIN = 26        # linear-bearing tables
 H_ECC_CLAMP = 27    # numerical floor of 1 - eps^2 inside the film force
+H_O_GROWS = 28      # rotor rows with gyroscopic terms: count, then the row indices
 HEADER = 32
 
 MAXK = 64           # capacity of the speed and feed-pressure profile tables
@@ -55,13 +56,19 @@ B_KTO = 11          # outer shear-torque constant, N m s
 B_SPIN = 12         # state index of the ring spin (dynamic model), -1 if none
 B_O_LIN = 13        # offset of this bearing's linear table (type 2)
 B_N_LIN = 14        # rows of the linear table
-B_VEC = 16          # then: rx (NR), ry (NR), colx (NR), coly (NR)
+B_RLO = 16          # [lo, hi) range of the nonzeros of rx, ry (journal rows)
+B_RHI = 17
+B_CLO = 18          # [lo, hi) range of the nonzeros of colx, coly (force columns)
+B_CHI = 19
+B_VEC = 20          # then: rx (NR), ry (NR), colx (NR), coly (NR)
 
 # imbalance block slots
 I_MASS = 0          # disk mass, kg
 I_ECC = 1           # eccentricity ratio e / L (dimensionless)
 I_PHASE = 2         # phase, rad
-I_VEC = 4           # then: ux (NR), uy (NR) accelerations per newton
+I_LO = 3            # [lo, hi) range of the nonzeros of ux, uy
+I_HI = 4
+I_VEC = 6           # then: ux (NR), uy (NR) accelerations per newton
 
 # film order in eccentricity outputs: per bearing (inner/plain, outer)
 RING_MODELS = {'constant': 0, 'isothermal': 0, 'table': 1, 'dynamic': 2}

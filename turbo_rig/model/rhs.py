@@ -107,9 +107,10 @@ def _clamp_e2(X, Y, floor):
 
 
 @nb.njit(cache=True, fastmath=FM)
-def _dot(a, b, n):
+def _dot(a, b, lo, hi):
+    """sum_{lo <= i < hi} a[i] b[i]."""
     s = 0.0
-    for i in range(n):
+    for i in range(lo, hi):
         s += a[i] * b[i]
     return s
 
@@ -118,6 +119,8 @@ def _dot(a, b, n):
 def bearing_block(p, b0, nr, nq, y):
     """Kind, journal rows (rx, ry), force columns (colx, coly) of the bearing block at
     offset b0, and the journal's scaled position (xj, yj) and velocity (vxj, vyj) in y.
+
+    The dot products run over the stored nonzero range of rx, ry only.
     """
     kind = int(p[b0 + L.B_TYPE])
     v = b0 + L.B_VEC
@@ -125,8 +128,11 @@ def bearing_block(p, b0, nr, nq, y):
     ry = p[v + nr:v + 2 * nr]
     colx = p[v + 2 * nr:v + 3 * nr]
     coly = p[v + 3 * nr:v + 4 * nr]
-    return (kind, rx, ry, colx, coly, _dot(rx, y, nr), _dot(ry, y, nr),
-            _dot(rx, y[nq:], nr), _dot(ry, y[nq:], nr))
+    lo = int(p[b0 + L.B_RLO])
+    hi = int(p[b0 + L.B_RHI])
+    yv = y[nq:]
+    return (kind, rx, ry, colx, coly, _dot(rx, y, lo, hi), _dot(ry, y, lo, hi),
+            _dot(rx, yv, lo, hi), _dot(ry, yv, lo, hi))
 
 
 @nb.njit(cache=True)
@@ -142,19 +148,30 @@ def _linear_coeffs(p, b0, omega):
 
 
 @nb.njit(cache=True, fastmath=FM)
-def _linear_rotor(AK, AC, AG, w, y, nr, nq, out):
-    """out[nq + i] -= (AK q + (AC + w AG) v)_i for the rotor rows (q = y[:nr], v = y[nq:])."""
+def _linear_rotor(AK, AC, AG, grows, w, y, nr, nq, out):
+    """out[nq + i] -= (AK q + (AC + w AG) v)_i for the rotor rows (q = y[:nr], v = y[nq:]).
+
+    Dense rows (for ~24 coordinates the fixed-length vectorised loop is about twice as fast
+    as visiting only each row's band of nonzeros); the gyroscopic term only on the rows
+    listed in ``grows`` (count, then row indices: the disks' tilt rows).
+    """
     q = y[:nr]
     v = y[nq:nq + nr]
     acc = out[nq:nq + nr]
     for i in range(nr):
         a = AK[i]
         c = AC[i]
+        s = 0.0
+        for j in range(nr):
+            s += a[j] * q[j] + c[j] * v[j]
+        acc[i] -= s
+    for k in range(int(grows[0])):
+        i = int(grows[1 + k])
         g = AG[i]
         s = 0.0
         for j in range(nr):
-            s += a[j] * q[j] + (c[j] + w * g[j]) * v[j]
-        acc[i] -= s
+            s += g[j] * v[j]
+        acc[i] -= w * s
 
 
 @nb.njit(RHS_SIG, cache=True)
@@ -166,6 +183,7 @@ def rhs(t, y, p, out):
     AK = p[int(p[L.H_O_AK]):int(p[L.H_O_AK]) + nr * nr].reshape((nr, nr))
     AC = p[int(p[L.H_O_AC]):int(p[L.H_O_AC]) + nr * nr].reshape((nr, nr))
     AG = p[int(p[L.H_O_AG]):int(p[L.H_O_AG]) + nr * nr].reshape((nr, nr))
+    grows = p[int(p[L.H_O_GROWS]):int(p[L.H_O_GROWS]) + nr + 1]
     og = int(p[L.H_O_GRAV])
     lf = p[L.H_LOAD]
     tsc = p[L.H_TS]
@@ -179,7 +197,7 @@ def rhs(t, y, p, out):
         out[i] = vq[i]
         acc[i] = lf * gq[i]
     # linear rotor
-    _linear_rotor(AK, AC, AG, w, y, nr, nq, out)
+    _linear_rotor(AK, AC, AG, grows, w, y, nr, nq, out)
     # imbalance
     oi = int(p[L.H_O_IMB])
     ni = int(p[L.H_N_IMB])
@@ -195,7 +213,7 @@ def rhs(t, y, p, out):
         ux = p[b + L.I_VEC:b + L.I_VEC + nr]
         uy = p[b + L.I_VEC + nr:b + L.I_VEC + 2 * nr]
         acc = out[nq:nq + nr]
-        for i in range(nr):
+        for i in range(int(p[b + L.I_LO]), int(p[b + L.I_HI])):
             acc[i] += ux[i] * fx + uy[i] * fy
     # bearings
     ob = int(p[L.H_O_BEAR])
@@ -251,7 +269,7 @@ def rhs(t, y, p, out):
             fx = -(cf[0] * xj + cf[1] * yj) * lsc - (cf[4] * vxj + cf[5] * vyj) * lsc / tsc
             fy = -(cf[2] * xj + cf[3] * yj) * lsc - (cf[6] * vxj + cf[7] * vyj) * lsc / tsc
         acc = out[nq:nq + nr]
-        for i in range(nr):
+        for i in range(int(p[b0 + L.B_CLO]), int(p[b0 + L.B_CHI])):
             acc[i] += colx[i] * fx + coly[i] * fy
 
 
@@ -481,8 +499,10 @@ def film_eccentricities(y, p, out):
         kind = int(p[b0 + L.B_TYPE])
         rx = p[b0 + L.B_VEC:b0 + L.B_VEC + nr]
         ry = p[b0 + L.B_VEC + nr:b0 + L.B_VEC + 2 * nr]
-        xj = _dot(rx, y, nr)
-        yj = _dot(ry, y, nr)
+        lo = int(p[b0 + L.B_RLO])
+        hi = int(p[b0 + L.B_RHI])
+        xj = _dot(rx, y, lo, hi)
+        yj = _dot(ry, y, lo, hi)
         out[2 * k] = -1.0
         out[2 * k + 1] = -1.0
         if kind == 0:

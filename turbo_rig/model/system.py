@@ -23,6 +23,15 @@ from turbo_rig.solvers.base import System
 G_REF = 9.81  # m/s^2, reference gravity of the dimensionless speed and time
 
 
+def _nz_range(*rows):
+    """[lo, hi) index range holding every nonzero of the given equal-length rows (0, 0 if
+    none): the compiled rhs loops over this range only (journal and disk selectors have
+    one or few nonzeros).
+    """
+    nz = np.flatnonzero(np.any(np.vstack(rows) != 0.0, axis=0))
+    return (0, 0) if nz.size == 0 else (int(nz[0]), int(nz[-1]) + 1)
+
+
 @dataclass
 class BearingInfo:
     """Per-bearing data in SI (for reports, coefficients and the ROS layer)."""
@@ -214,7 +223,7 @@ class RotorModel:
                 lin_rows.append(len(b['linear']['kxx']))
         rs = cfg['ring_speed']
         ntab = len(rs['table_speed']) if rs['model'] == 'table' else 0
-        size = (L.HEADER + 3 * nr * nr + nq + nbear * bstride + len(imbs) * istride
+        size = (L.HEADER + 3 * nr * nr + nr + 1 + nq + nbear * bstride + len(imbs) * istride
                 + 4 * L.MAXK + 2 * ntab + sum(9 * n for n in lin_rows) + 8)
         p = np.zeros(size)
         o = L.HEADER
@@ -232,6 +241,8 @@ class RotorModel:
         p[L.H_O_AK] = put(AK)
         p[L.H_O_AC] = put(AC)
         p[L.H_O_AG] = put(AG)
+        grows = np.flatnonzero(np.any(AG != 0.0, axis=1))
+        p[L.H_O_GROWS] = put(np.concatenate([[grows.size], grows]))
         p[L.H_O_GRAV] = put(grav)
         p[L.H_RING_RATIO] = self.ring_ratio
         p[L.H_LOAD] = 1.0
@@ -258,6 +269,8 @@ class RotorModel:
             v = b0 + L.B_VEC
             p[v:v + nr], p[v + nr:v + 2 * nr] = rx, ryv
             p[v + 2 * nr:v + 3 * nr], p[v + 3 * nr:v + 4 * nr] = colx, coly
+            p[b0 + L.B_RLO], p[b0 + L.B_RHI] = _nz_range(rx, ryv)
+            p[b0 + L.B_CLO], p[b0 + L.B_CHI] = _nz_range(colx, coly)
             if b.kind == 'floating_ring':
                 ring = bc['ring']
                 fi, fo = bc['inner_film'], bc['outer_film']
@@ -298,6 +311,7 @@ class RotorModel:
             v = i0 + L.I_VEC
             p[v:v + nr] = B @ R.T[dof(node0, 'x')]
             p[v + nr:v + 2 * nr] = B @ R.T[dof(node0, 'y')]
+            p[i0 + L.I_LO], p[i0 + L.I_HI] = _nz_range(p[v:v + nr], p[v + nr:v + 2 * nr])
             self.imbalance_names.append(imb['disk'])
         o += len(imbs) * istride
         # profiles (constant by default)

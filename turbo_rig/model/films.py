@@ -95,10 +95,15 @@ def capone_g_grad(X, Y, dX, dY, w, grad):
     """(gx, gy) and their derivatives w.r.t. (X, Y, dX, dY, w) into ``grad`` (2 x 5).
 
     Real arguments only. Forward-mode (hand-written tangent) differentiation of
-    :func:`capone_g`: exact to rounding like the complex step (:func:`capone_g_grad_cs`,
-    which it equals to ~1e-14 relative) at about a tenth of its cost (the complex step
-    needs five complex evaluations with complex arctan/sqrt/cos/sin). At the exact centre
-    a = b = 0 (no defined force direction) the complex step is used.
+    :func:`capone_g`, exact to rounding like the complex step (:func:`capone_g_grad_cs`,
+    which it equals to rounding, ~1e-12 of the largest entry). g depends on (X, Y)
+    directly and through a = w X - 2 dY, b = w Y + 2 dX, i.e. through r = |(a, b)| (g is
+    proportional to r) and the load angle alpha; so four tangents suffice: r (trivial),
+    alpha, and X, Y at fixed (a, b), chained as
+    d/da = (a/r) d/dr - (b/r^2) d/dalpha, d/db = (b/r) d/dr + (a/r^2) d/dalpha,
+    d/dX = w d/da + d/dX|ab, d/dY = w d/db + d/dY|ab, d/d(dX) = 2 d/db,
+    d/d(dY) = -2 d/da, d/dw = X d/da + Y d/db. At the exact centre a = b = 0 (no defined
+    force direction) the complex step is used.
     """
     a = w * X - 2.0 * dY
     b = w * Y + 2.0 * dX
@@ -124,36 +129,57 @@ def capone_g_grad(X, Y, dX, dY, w, grad):
     Q = 3.0 * Y * V + ca * G - 2.0 * sa * S
     gx = -k * P
     gy = -k * Q
-    ir2 = 1.0 / r2
     ie2 = 1.0 / e2
     is_ = 1.0 / s
     iq2 = 1.0 / (1.0 + q * q)
     dS_dv = (1.0 + v * v) / (om * om)
-    for m in range(5):
+    # d/dr at fixed alpha, X, Y: g = r * (...)
+    rx = -P * ie2
+    ry = -Q * ie2
+    # d/dalpha at fixed r, X, Y: d(ca) = -sa, d(sa) = ca, so du = -v, dv = u
+    tu = -v
+    tG = 2.0 * (tu * is_) * iq2 * is_
+    tV = (tu * G + u * tG) * ie2
+    tS = dS_dv * u
+    tP = 3.0 * X * tV - ca * G - sa * tG - 2.0 * (-sa * S + ca * tS)
+    tQ = 3.0 * Y * tV - sa * G + ca * tG - 2.0 * (ca * S + sa * tS)
+    lx = -k * tP
+    ly = -k * tQ
+    # d/da, d/db
+    ar = a * ir
+    br = b * ir
+    ir2 = ir * ir
+    axd = ar * rx - b * ir2 * lx
+    ayd = ar * ry - b * ir2 * ly
+    bxd = br * rx + a * ir2 * lx
+    byd = br * ry + a * ir2 * ly
+    # d/dX, d/dY at fixed a, b (r, alpha fixed): te2 = -2 X (or -2 Y)
+    for m in range(2):
         tX = 1.0 if m == 0 else 0.0
-        tY = 1.0 if m == 1 else 0.0
-        tdX = 1.0 if m == 2 else 0.0
-        tdY = 1.0 if m == 3 else 0.0
-        tw = 1.0 if m == 4 else 0.0
-        ta = w * tX + tw * X - 2.0 * tdY
-        tb = w * tY + tw * Y + 2.0 * tdX
-        tr = (a * ta + b * tb) * ir
-        tal = (a * tb - b * ta) * ir2
-        tca = -sa * tal
-        tsa = ca * tal
+        tY = 1.0 - tX
         te2 = -2.0 * (X * tX + Y * tY)
         ts = 0.5 * te2 * is_
-        tu = tY * ca + Y * tca - tX * sa - X * tsa
+        tu = tY * ca - tX * sa
         tq = (tu - q * ts) * is_
         tG = 2.0 * (tq * iq2 - at * ts * is_) * is_
         tV = (tu * G + u * tG - V * te2) * ie2
-        tv = tX * ca + X * tca + tY * sa + Y * tsa
+        tv = tX * ca + tY * sa
         tS = dS_dv * tv
-        tk = (tr - k * te2) * ie2
-        tP = 3.0 * (tX * V + X * tV) - tsa * G - sa * tG - 2.0 * (tca * S + ca * tS)
-        tQ = 3.0 * (tY * V + Y * tV) + tca * G + ca * tG - 2.0 * (tsa * S + sa * tS)
+        tk = -k * te2 * ie2
+        tP = 3.0 * (tX * V + X * tV) - sa * tG - 2.0 * ca * tS
+        tQ = 3.0 * (tY * V + Y * tV) + ca * tG - 2.0 * sa * tS
         grad[0, m] = -(tk * P + k * tP)
         grad[1, m] = -(tk * Q + k * tQ)
+    grad[0, 0] += w * axd
+    grad[1, 0] += w * ayd
+    grad[0, 1] += w * bxd
+    grad[1, 1] += w * byd
+    grad[0, 2] = 2.0 * bxd
+    grad[1, 2] = 2.0 * byd
+    grad[0, 3] = -2.0 * axd
+    grad[1, 3] = -2.0 * ayd
+    grad[0, 4] = X * axd + Y * bxd
+    grad[1, 4] = X * ayd + Y * byd
     return gx, gy
 
 

@@ -1,12 +1,15 @@
-"""Benchmark: compiled Rosenbrock integrator vs scipy solve_ivp(LSODA) on the paper rotor.
+"""Benchmark: compiled stiff integrators vs scipy solve_ivp(LSODA) on the paper rotor.
 
-Paper rotor (config/paper_turbocharger.yaml) at omega_bar = 10 (about 30,000 rpm), rtol 1e-6,
-atol 1e-8 (scaled states), stroboscopic samples at t = k T over ``--revs`` revolutions after
-``--settle`` revolutions of settling. Both solvers use the model's compiled rhs/jac (scipy
-through Python wrappers); the contact event is off in the timed runs (scipy would call it
-from Python every step). Prints wall times, the ratio, steps per revolution, rhs calls,
-the stroboscopic differences (to each other and to a tight rtol 1e-10 run), and the
-real-time factor (simulated physical seconds per wall second, time scale m.time_scale).
+Paper rotor (config/paper_turbocharger.yaml) at omega_bar = 10 (about 30,000 rpm),
+stroboscopic samples at t = k T over ``--revs`` revolutions after ``--settle`` revolutions
+of settling. All solvers use the model's compiled rhs/jac (scipy through Python wrappers);
+the contact event is off in the timed runs (scipy would call it from Python every step).
+Two views: (1) every solver at the same rtol 1e-6, atol 1e-8 (scaled states); (2) equal
+accuracy: every solver at the loosest rtol of a grid whose stroboscopic samples are within
+``--accuracy`` (1e-5) of a compiled rtol 1e-11 reference (LSODA at rtol 1e-6 is not). Prints
+CPU and wall times, the ratio to LSODA at rtol 1e-6, steps, rhs calls, LUs and Jacobians per
+revolution, the stroboscopic error, and the real-time factor (simulated physical seconds per
+CPU second on one core, time scale m.time_scale).
 Also times the linear algebra of one step (Schur LU vs full LU vs numba's LAPACK solve).
 
 Run: ``.venv/bin/python bench/bench_integrator.py [--revs 50] [--settle 20]``
@@ -102,6 +105,8 @@ def main(argv=None):
     ap.add_argument('--rtol', type=float, default=1e-6)
     ap.add_argument('--atol', type=float, default=1e-8)
     ap.add_argument('--method', default='rodas5p')
+    ap.add_argument('--accuracy', type=float, default=1e-5,
+                    help='strobe error bound of the equal-accuracy comparison')
     a = ap.parse_args(argv)
 
     m = build_model(load_config(CONFIG))
@@ -117,41 +122,67 @@ def main(argv=None):
     t_eval = T * (a.settle + np.arange(a.revs + 1))
     sim_seconds = a.revs * T * m.time_scale
 
-    rows = []
-    for method in ('rodas5p', 'rodas4'):
-        rows.append((method,) + timed(lambda: integrate(
-            s, y0, t_eval, rtol=a.rtol, atol=a.atol, method=method, event=False)))
-    ls, w_ls, c_ls = timed(lambda: integrate_scipy(s, y0, t_eval, method='LSODA',
-                                                   rtol=a.rtol, atol=a.atol, event=False))
-    ref = integrate(s, y0, t_eval, rtol=1e-10, atol=1e-12)
+    methods = ['rodas5p', 'rodas4']
+    try:
+        integrate(s, y0, [t_eval[0], t_eval[0] + T], rtol=a.rtol, atol=a.atol,
+                  method='bdf', event=False)
+        methods.append('bdf')
+    except ValueError:
+        pass
+    ref = integrate(s, y0, t_eval, rtol=1e-11, atol=1e-13)
 
-    print('%d revolutions after %d settling, rtol %g, atol %g; simulated %.4f s physical'
-          % (a.revs, a.settle, a.rtol, a.atol, sim_seconds))
-    print('times: best of 2 by CPU time of this process; "x LSODA" = CPU-time ratio '
-          '(wall-time ratio in brackets)')
-    hdr = '%-24s %8s %8s %15s %9s %8s %9s %9s %11s %10s'
+    def compiled(method, rt, at):
+        return timed(lambda: integrate(s, y0, t_eval, rtol=rt, atol=at, method=method,
+                                       event=False))
+
+    def lsoda(rt, at):
+        return timed(lambda: integrate_scipy(s, y0, t_eval, method='LSODA', rtol=rt,
+                                             atol=at, event=False))
+
+    ls, w_ls, c_ls = lsoda(a.rtol, a.atol)
+    print('%d revolutions after %d settling; simulated %.4f s physical (%.2f ms per '
+          'revolution)' % (a.revs, a.settle, sim_seconds, 1e3 * sim_seconds / a.revs))
+    print('times: best of 2 by CPU time of this process; "x LSODA" = CPU-time ratio to '
+          'LSODA at rtol %g (wall-time ratio in brackets); "strobe err" = max |y(kT) - '
+          'y_ref(kT)| over the %d samples, reference compiled Rodas5P rtol 1e-11'
+          % (a.rtol, a.revs + 1))
+    hdr = '%-30s %8s %8s %15s %9s %8s %7s %7s %11s %10s'
     print(hdr % ('solver', 'wall [s]', 'cpu [s]', 'x LSODA', 'steps/rev', 'rhs/rev',
-                 'steps/s', 'rhs/s', 'real-time x', 'strobe err'))
-    fmt = '%-24s %8.3f %8.3f %6.2f (%6.2f) %9.1f %8.0f %9.0f %9.0f %11.4f %10.2e'
+                 'LU/rev', 'jac/rev', 'real-time x', 'strobe err'))
+    fmt = '%-30s %8.3f %8.3f %6.2f (%6.2f) %9.1f %8.0f %7.1f %7.1f %11.4f %10.2e'
 
     def row(name, tr, wall, cpu):
-        print(fmt % (name, wall, cpu, c_ls / cpu, w_ls / wall, tr.naccept / a.revs,
-                     tr.nfev / a.revs, tr.nsteps / cpu, tr.nfev / cpu, sim_seconds / cpu,
-                     np.max(np.abs(tr.y - ref.y))))
-
-    for method, tr, wall, cpu in rows:
         assert tr.status == 0, tr.message
-        row('compiled ' + method, tr, wall, cpu)
+        err = float(np.max(np.abs(tr.y - ref.y)))
+        print(fmt % (name, wall, cpu, c_ls / cpu, w_ls / wall, tr.naccept / a.revs,
+                     tr.nfev / a.revs, tr.nlu / a.revs, tr.njev / a.revs, sim_seconds / cpu,
+                     err))
+        return err
+
+    print('-- same tolerances: rtol %g, atol %g' % (a.rtol, a.atol))
+    for method in methods:
+        row('compiled ' + method, *compiled(method, a.rtol, a.atol))
     row('scipy LSODA', ls, w_ls, c_ls)
-    # equal-accuracy view: compiled Rodas5P at looser rtol (atol = rtol / 100)
-    for rt in (3e-6, 1e-5):
-        tr, wall, cpu = timed(lambda: integrate(s, y0, t_eval, rtol=rt, atol=rt * 1e-2,
-                                                method='rodas5p', event=False))
-        row('compiled rodas5p %.0e' % rt, tr, wall, cpu)
-    best = rows[0][1]
-    print('max |strobe(compiled %s) - strobe(LSODA)| = %.2e (scaled), LSODA njev %d; '
-          '"strobe err" is against compiled rtol 1e-10'
-          % (rows[0][0], np.max(np.abs(best.y - ls.y)), ls.njev))
+    # equal accuracy: each solver at the loosest rtol of its grid (atol = rtol / 100) whose
+    # stroboscopic samples are within --accuracy of the reference
+    print('-- equal accuracy: loosest rtol (atol = rtol/100) with strobe err <= %g'
+          % a.accuracy)
+    grids = {'rodas5p': (5e-6, 3e-6, 2e-6, 1e-6, 5e-7, 2e-7),
+             'rodas4': (1e-6, 5e-7, 2e-7, 1e-7, 5e-8),
+             'bdf': (1e-6, 5e-7, 3e-7, 2e-7, 1e-7, 5e-8, 2e-8),
+             'LSODA': (1e-6, 5e-7, 3e-7, 2e-7, 1e-7, 5e-8)}
+    for name in methods + ['LSODA']:
+        for rt in grids[name]:
+            run = lsoda(rt, rt * 1e-2) if name == 'LSODA' else compiled(name, rt, rt * 1e-2)
+            if np.max(np.abs(run[0].y - ref.y)) <= a.accuracy:
+                row(('scipy ' if name == 'LSODA' else 'compiled ') + '%s rtol %.0e'
+                    % (name, rt), *run)
+                break
+        else:
+            print('%-30s no rtol of %s reached %g' % (name, grids[name], a.accuracy))
+    last = compiled(methods[-1], a.rtol, a.atol)[0]
+    print('max |strobe(compiled %s) - strobe(LSODA)| at rtol %g = %.2e (scaled)'
+          % (methods[-1], a.rtol, np.max(np.abs(last.y - ls.y))))
 
     # linear algebra of one step: LU + 8 solves
     J = s.J(t_eval[0], y0)

@@ -132,3 +132,12 @@ def test_profile_validation_names_the_field():
         model.set_speed_profile(p, [0.0, 0.0], [1.0, 2.0])
     with pytest.raises(ConfigError, match='feed_profile'):
         model.set_feed_profile(p, [0.0], [-1.0])
+
+
+def test_solver_method_choices():
+    e = bad(lambda c: c['solver'].update(method='euler'))
+    assert e.field == 'solver.method' and 'bdf' in str(e) and 'rodas5p' in str(e)
+    cfg = copy.deepcopy(BASE)
+    cfg['solver']['method'] = 'bdf'
+    assert build_model(cfg).cfg['solver']['method'] == 'bdf'
+    assert build_model(copy.deepcopy(BASE)).cfg['solver']['method'] == 'rodas5p'

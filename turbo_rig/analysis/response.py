@@ -208,6 +208,19 @@ def tolerances(model, rtol=None, atol=None):
     return float(rtol), float(atol)
 
 
+METHODS = ('rodas5p', 'rodas4', 'bdf')
+
+
+def solver_method(model, method=None):
+    """Integration method: ``method`` or the config's ``solver.method`` (default rodas5p)."""
+    s = model.cfg.get('solver', {}) or {}
+    method = s.get('method', 'rodas5p') if method is None else method
+    if method not in METHODS:
+        raise ConfigError('solver.method', 'unknown method %r' % (method,),
+                          ' | '.join(METHODS))
+    return method
+
+
 def probe_points(model, Y):
     """Journal and ring centres of every bearing, in units of the model length scale
     (C_i + C_o): (n, 2 * (n_bearings + n_rings)) for states Y (n, n_states).
@@ -245,8 +258,8 @@ class _Counter:
             self.d[k] += int(getattr(tr, k, 0))
 
 
-def _run(system, y0, t_eval, rtol, atol, h0, cnt):
-    tr = integrate(system, y0, t_eval, rtol=rtol, atol=atol, h0=h0)
+def _run(system, y0, t_eval, rtol, atol, h0, cnt, method):
+    tr = integrate(system, y0, t_eval, rtol=rtol, atol=atol, h0=h0, method=method)
     cnt.add(tr)
     return tr
 
@@ -271,7 +284,8 @@ def bearing_features(model, res_t_s, journal, ring, omega, omega_bar, ring_ratio
 # ------------------------------------------------------------------ main entry
 def steady_state(model, omega_bar, y0=None, n_transient=200, n_keep=64, samples_per_rev=64,
                  rtol=None, atol=None, params=None, probe=None, settle=None, keep_y=True,
-                 t0_bar=0.0, progress=False, transient_rtol=None, transient_atol=None):
+                 t0_bar=0.0, progress=False, transient_rtol=None, transient_atol=None,
+                 method=None):
     """Steady response of ``model`` at constant dimensionless speed ``omega_bar``.
 
     y0 : initial scaled state (default: static equilibrium of the balanced rotor with the
@@ -286,7 +300,8 @@ def steady_state(model, omega_bar, y0=None, n_transient=200, n_keep=64, samples_
     (model units; a multiple of the period keeps the forcing phase of y0). progress : tqdm
     bar over revolutions. transient_rtol, transient_atol : looser tolerances for the
     transient (the attractor is approached cheaply; its last POLISH_REVS revolutions use
-    rtol/atol, and ``settle`` is raised to at least 10 * transient_rtol there).
+    rtol/atol, and ``settle`` is raised to at least 10 * transient_rtol there). method :
+    integrator (rodas5p, rodas4, bdf; default config ``solver.method``).
     Returns :class:`SteadyResponse`.
     """
     wall0 = time.perf_counter()
@@ -298,6 +313,7 @@ def steady_state(model, omega_bar, y0=None, n_transient=200, n_keep=64, samples_
     n_transient, n_keep, spr = int(n_transient), int(n_keep), int(samples_per_rev)
     rtol, atol = tolerances(model, rtol, atol)
     tr_rtol, tr_atol = tolerances(model, transient_rtol or rtol, transient_atol or atol)
+    method = solver_method(model, method)
     probe = default_probe(model) if probe is None else probe
     bearing_index(model, probe)
     p = apply_params(model, model.make_p(omega_bar=omega_bar), params)
@@ -332,7 +348,7 @@ def steady_state(model, omega_bar, y0=None, n_transient=200, n_keep=64, samples_
             lim = phase_end if done_tr < phase_end else n_transient
             m = min(CHUNK_REVS, lim - done_tr)
             te = t + T * np.arange(m + 1)
-            tr = _run(system, y, te, rt, at, h0, cnt)
+            tr = _run(system, y, te, rt, at, h0, cnt, method)
             if tr.status != 0:
                 status, y, t, message = _stop(tr, y, t)
                 break
@@ -355,7 +371,7 @@ def steady_state(model, omega_bar, y0=None, n_transient=200, n_keep=64, samples_
             while done < n_keep:
                 m = min(CHUNK_REVS, n_keep - done)
                 te = t + (T / spr) * np.arange(m * spr + 1)
-                tr = _run(system, y, te, rtol, atol, h0, cnt)
+                tr = _run(system, y, te, rtol, atol, h0, cnt, method)
                 k = len(tr.t)
                 keep_t.append(tr.t[:min(k, m * spr)])
                 keep_y_list.append(tr.y[:min(k, m * spr)])
@@ -411,6 +427,7 @@ def steady_state(model, omega_bar, y0=None, n_transient=200, n_keep=64, samples_
     stats = dict(cnt.d)
     stats.update({'wall_s': time.perf_counter() - wall0, 'transient_revs': done_tr,
                   'settled': settled, 'kept_revs': n_rev_done, 'rtol': rtol, 'atol': atol,
+                  'method': method,
                   'steps_per_rev': cnt.d['nsteps'] / max(1, done_tr + n_rev_done)})
     return SteadyResponse(
         omega_bar=omega_bar, speed=omega, t=tb * model.time_scale,

@@ -17,7 +17,8 @@ import numpy as np
 
 from turbo_rig.analysis.response import (CHUNK_REVS, _Counter, _stop, apply_params,
                                          bearing_index, check_omega_bar, contact_report,
-                                         default_probe, steady_state, tolerances)
+                                         default_probe, solver_method, steady_state,
+                                         tolerances)
 from turbo_rig.config.errors import ConfigError
 from turbo_rig.solvers.integrate import integrate
 
@@ -122,7 +123,7 @@ def angle_times(t_knots, w_knots, angles):
 
 def runup(model, omega_bar_start, omega_bar_end, duration_s, feed_pressure=None,
           samples_per_rev=64, params=None, probe=None, rtol=None, atol=None,
-          n_settle=100, y0=None, progress=False, feed_profile=None):
+          n_settle=100, y0=None, progress=False, feed_profile=None, method=None):
     """Run-up (start < end) or run-down (start > end) along a linear speed ramp.
 
     omega_bar_start, omega_bar_end : dimensionless speeds; duration_s : ramp duration (s);
@@ -131,7 +132,8 @@ def runup(model, omega_bar_start, omega_bar_end, duration_s, feed_pressure=None,
     speed before the ramp (skipped when ``y0`` is given); progress : tqdm bar over the
     ramp's revolutions. feed_profile : optional (times_s, pressures_Pa) knots of a
     piecewise-linear feed pressure along the ramp (time 0 = ramp start; overrides
-    ``feed_pressure`` during the ramp; the settling run uses its first value).
+    ``feed_pressure`` during the ramp; the settling run uses its first value). method :
+    integrator (default config ``solver.method``).
     Returns :class:`RunupResult` (Ctrl-C keeps what is done).
     """
     wall0 = time.perf_counter()
@@ -145,6 +147,7 @@ def runup(model, omega_bar_start, omega_bar_end, duration_s, feed_pressure=None,
                           'integer in [8, 4096]')
     spr = int(samples_per_rev)
     rtol, atol = tolerances(model, rtol, atol)
+    method = solver_method(model, method)
     probe = default_probe(model) if probe is None else probe
     bearing_index(model, probe)
     prm = dict(params or {})
@@ -158,7 +161,8 @@ def runup(model, omega_bar_start, omega_bar_end, duration_s, feed_pressure=None,
         prm['feed_pressure'] = float(fk_p[0])
     if y0 is None:
         st = steady_state(model, w0, n_transient=n_settle, n_keep=1, samples_per_rev=8,
-                          rtol=rtol, atol=atol, params=prm, probe=probe, keep_y=False)
+                          rtol=rtol, atol=atol, params=prm, probe=probe, keep_y=False,
+                          method=method)
         if st.status != 'ok':
             return _empty(model, st, probe, spr, prm)
         y0 = st.y_end
@@ -189,7 +193,7 @@ def runup(model, omega_bar_start, omega_bar_end, duration_s, feed_pressure=None,
         while i < n_out:
             j = min(i + chunk, n_out)
             te = t_out[i:j + 1]
-            tr = integrate(system, y, te, rtol=rtol, atol=atol, h0=h0)
+            tr = integrate(system, y, te, rtol=rtol, atol=atol, h0=h0, method=method)
             cnt.add(tr)
             k = len(tr.t)
             ts_list.append(tr.t[:k - 1] if tr.status == 0 else tr.t)
@@ -220,7 +224,8 @@ def runup(model, omega_bar_start, omega_bar_end, duration_s, feed_pressure=None,
     kp = np.arange(0, len(tb), spr)
     stats = dict(cnt.d)
     stats.update({'wall_s': time.perf_counter() - wall0, 'revolutions': len(kp),
-                  'rtol': rtol, 'atol': atol, 'duration_s': float(duration_s),
+                  'rtol': rtol, 'atol': atol, 'method': method,
+                  'duration_s': float(duration_s),
                   'simulated_s': float(tb[-1] * ts) if len(tb) else 0.0})
     stats['ramp_wall_s'] = time.perf_counter() - ramp0
     stats['real_time_factor'] = stats['simulated_s'] / max(stats['ramp_wall_s'], 1e-12)

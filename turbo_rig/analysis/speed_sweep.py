@@ -288,12 +288,12 @@ def bifurcation_sweep(model, omega_bars, params=None, n_transient=200, n_keep=64
                       samples_per_rev=64, warm=True, probe='compressor_bearing',
                       progress=False, rtol=None, atol=None, jobs=1, settle=None,
                       n_transient_cold=None, onset_options=None, transient_rtol=None,
-                      transient_atol=None):
+                      transient_atol=None, method=None):
     """Stepped sweep over ``omega_bars`` (dimensionless speeds, in the given order).
 
     params : dict of param_index name -> value applied at every speed. n_transient,
-    n_keep, samples_per_rev, rtol, atol, settle, transient_rtol, transient_atol : see
-    :func:`steady_state` (per speed).
+    n_keep, samples_per_rev, rtol, atol, settle, transient_rtol, transient_atol, method :
+    see :func:`steady_state` (per speed).
     warm : start each speed from the previous end state (else from the static
     equilibrium). n_transient_cold : transient revolutions of a cold start (first speed of
     a block; default 2 * n_transient). probe : bearing whose journal is sampled
@@ -318,11 +318,13 @@ def bifurcation_sweep(model, omega_bars, params=None, n_transient=200, n_keep=64
     ncold = 2 * n_transient if n_transient_cold is None else int(n_transient_cold)
     kw = dict(n_transient=n_transient, n_keep=n_keep, samples_per_rev=samples_per_rev,
               rtol=rtol, atol=atol, params=params, settle=settle,
-              transient_rtol=transient_rtol, transient_atol=transient_atol)
+              transient_rtol=transient_rtol, transient_atol=transient_atol,
+              method=method)
     # validate everything once (raises ConfigError before any work)
-    from turbo_rig.analysis.response import apply_params, tolerances
+    from turbo_rig.analysis.response import apply_params, solver_method, tolerances
     apply_params(model, model.make_p(omega_bar=float(w[0])), params)
     rt, at = tolerances(model, rtol, atol)
+    kw['method'] = solver_method(model, method)
     grid = spectrum_grid(int(n_keep), int(samples_per_rev))
     records = {}
     bar = None

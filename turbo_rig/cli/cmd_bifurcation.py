@@ -73,7 +73,7 @@ def run(args):
     res = bifurcation_sweep(model, speeds, params=params, n_transient=args.transient,
                             n_keep=args.keep, samples_per_rev=args.samples_per_rev,
                             warm=not args.cold, probe=probe, progress=not args.no_progress,
-                            rtol=args.rtol, atol=args.atol, jobs=args.jobs,
+                            rtol=args.rtol, atol=args.atol, jobs=args.jobs, method=args.method,
                             settle=args.settle, transient_rtol=args.transient_rtol,
                             transient_atol=None if args.transient_rtol is None
                             else 1e-2 * args.transient_rtol)

@@ -65,7 +65,7 @@ def run(args):
                               'T:P,T:P,... with T in s and P in Pa')
         fprof = ([k[0] for k in knots], [k[1] for k in knots])
     ru = runup(model, args.start, args.end, args.duration, samples_per_rev=args.samples_per_rev,
-               params=params, probe=args.probe, rtol=args.rtol, atol=args.atol,
+               params=params, probe=args.probe, rtol=args.rtol, atol=args.atol, method=args.method,
                n_settle=args.settle, progress=not args.no_progress, feed_profile=fprof)
     npz = args.out or out_path(args, model, 'runup', 'npz')
     ru.save(ensure_dir(npz))

@@ -25,6 +25,8 @@ def add_model_options(p):
                    'default config solver.rtol)')
     p.add_argument('--atol', type=float, default=None, help='absolute tolerance on scaled '
                    'states (0..1; default config solver.atol)')
+    p.add_argument('--method', default=None, choices=('rodas5p', 'rodas4', 'bdf'),
+                   help='integrator (default config solver.method, rodas5p)')
     p.add_argument('--probe', default=None, help='bearing to show (default '
                    'compressor_bearing)')
     p.add_argument('--samples-per-rev', type=int, default=64, help='samples per revolution '
@@ -143,7 +145,8 @@ def run(args):
     params = parse_params(model, args)
     r = steady_state(model, wb, n_transient=args.transient, n_keep=args.keep,
                      samples_per_rev=args.samples_per_rev, rtol=args.rtol, atol=args.atol,
-                     params=params, probe=args.probe, progress=not args.no_progress)
+                     method=args.method, params=params, probe=args.probe,
+                     progress=not args.no_progress)
     png = args.png or out_path(args, model, 'simulate_wb%g' % wb, 'png')
     fig_ok = draw(model, r, png, full=args.full)
     summ = r.summary()

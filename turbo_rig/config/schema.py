@@ -275,6 +275,7 @@ SCHEMA = Obj({
     'solver': Obj({
         'rtol': Num(lo=1e-13, hi=1e-1, default=1e-6, unit='(relative, scaled states)'),
         'atol': Num(lo=1e-15, hi=1.0, default=1e-8, unit='(absolute, scaled states)'),
+        'method': Str(choices=('rodas5p', 'rodas4', 'bdf'), default='rodas5p'),
     }, default={}),
     'scales': Obj({
         'length': Num(unit='m', default=None, **POS),

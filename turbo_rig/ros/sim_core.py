@@ -82,11 +82,13 @@ class SimCore:
     """Owns the model, the state and the time grid of the simulator."""
 
     def __init__(self, config_path, sample_rate, speed0=None, feed0=None, rtol=1e-6,
-                 atol=1e-8):
+                 atol=1e-8, method=None):
+        from turbo_rig.analysis.response import solver_method
         from turbo_rig.config import load_config
         from turbo_rig.model import build_model
         self.cfg = load_config(config_path)
         self.model = m = build_model(self.cfg)
+        self.method = solver_method(m, method)     # default: the config's solver.method
         self.fs = float(sample_rate)
         op = self.cfg.get('operating', {}) or {}
         self.speed = float(op.get('speed', 0.0) if speed0 is None else speed0)
@@ -127,7 +129,7 @@ class SimCore:
         m.set_speed_profile(self.p, [0.0], [self.speed * ts])
         m.set_feed_profile(self.p, [0.0], [self.feed])
         tr = integrate(self.system, self.y, np.array([0.0, duration / ts]), self.rtol,
-                       self.atol)
+                       self.atol, method=self.method)
         if tr.status != 0:
             raise RuntimeError('settling at %.1f rad/s failed: %s' % (self.speed, tr.message))
         self.y = tr.y[-1].copy()
@@ -166,7 +168,8 @@ class SimCore:
         np.logical_or.at(is_rev_g, grp, kind == 2)
         t_out = t_all[keep]
         is_sample, is_rev = is_sample_g, is_rev_g
-        tr = integrate(self.system, self.y, t_out / ts, self.rtol, self.atol)
+        tr = integrate(self.system, self.y, t_out / ts, self.rtol, self.atol,
+                       method=self.method)
         n = tr.t.size
         t = t_out[:n]
         tau = t - t0

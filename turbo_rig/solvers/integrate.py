@@ -21,6 +21,7 @@ from typing import Optional
 
 import numpy as np
 
+from . import bdf
 from . import rosenbrock as rb
 from .base import FlowResult
 
@@ -62,11 +63,23 @@ class Trajectory:
         return self.status >= 0
 
 
+#: the multistep method of :mod:`turbo_rig.solvers.bdf` (no variational equations)
+BDF_METHOD = 'bdf'
+
+
 def _tableau(method):
     try:
         return rb.METHODS[method]
-    except KeyError:
-        raise ValueError('method must be one of %s' % sorted(rb.METHODS)) from None
+    except (KeyError, TypeError):
+        raise ValueError('method must be one of %s'
+                         % sorted(list(rb.METHODS) + [BDF_METHOD])) from None
+
+
+def _check_max_order(max_order):
+    k = int(max_order)
+    if not 1 <= k <= bdf.MAX_ORDER:
+        raise ValueError('max_order must be in 1..%d' % bdf.MAX_ORDER)
+    return k
 
 
 def _atol_vec(atol, n):
@@ -119,7 +132,8 @@ def default_param_step(pk):
 
 
 def integrate(system, y0, t_eval, rtol=1e-6, atol=1e-8, h0=None, max_steps=DEFAULT_MAX_STEPS,
-              event=True, hmax=None, land=True, event_tol=None, method=DEFAULT_METHOD):
+              event=True, hmax=None, land=True, event_tol=None, method=DEFAULT_METHOD,
+              max_order=bdf.MAX_ORDER):
     """Integrate ``system`` from ``t_eval[0]`` and return the state at every ``t_eval``.
 
     Parameters
@@ -137,7 +151,10 @@ def integrate(system, y0, t_eval, rtol=1e-6, atol=1e-8, h0=None, max_steps=DEFAU
     land : True (default) shortens steps to land exactly on every output time (exact
         stroboscopic samples); False interpolates intermediate outputs with the order-3
         continuous extension (fewer steps for dense output grids).
-    method : 'rodas4' or 'rodas5p' (see :mod:`turbo_rig.solvers.rosenbrock`).
+    method : 'rodas4' or 'rodas5p' (see :mod:`turbo_rig.solvers.rosenbrock`), or 'bdf'
+        (variable-order BDF/NDF, :mod:`turbo_rig.solvers.bdf`; with ``land=False`` its
+        outputs come from the BDF interpolating polynomial).
+    max_order : highest BDF order (1..5; only for ``method='bdf'``).
     """
     t_eval = np.ascontiguousarray(t_eval, dtype=float)
     if t_eval.ndim != 1 or t_eval.size < 1:
@@ -154,12 +171,18 @@ def integrate(system, y0, t_eval, rtol=1e-6, atol=1e-8, h0=None, max_steps=DEFAU
     tscale = max(1.0, float(np.max(np.abs(t_eval))))
     ev_tol = 1e-12 * tscale if event_tol is None else float(event_tol)
     yout = np.full((t_eval.size, n), np.nan)
-    Z = np.empty((n, 0))
     info = np.zeros(rb.NINFO)
     y_event = np.full(n, np.nan)
-    rb.run(_tableau(method), system.rhs, system.jac, ev,
-           np.ascontiguousarray(system.p, dtype=float), y0, t_eval, rtol, atol,
-           -1.0 if h0 is None else float(h0), -1.0 if hmax is None else float(hmax),
+    p = np.ascontiguousarray(system.p, dtype=float)
+    h0 = -1.0 if h0 is None else float(h0)
+    hmax = -1.0 if hmax is None else float(hmax)
+    if method == BDF_METHOD:
+        bdf.run(system.rhs, system.jac, ev, p, y0, t_eval, rtol, atol, h0, hmax,
+                int(max_steps), use_ev, bool(land), ev_tol, yout, info, y_event,
+                max_order=_check_max_order(max_order))
+        return _trajectory(t_eval, yout, info, y_event)
+    Z = np.empty((n, 0))
+    rb.run(_tableau(method), system.rhs, system.jac, ev, p, y0, t_eval, rtol, atol, h0, hmax,
            int(max_steps), use_ev, bool(land), ev_tol, yout, Z, -1, 0.0, info, y_event)
     return _trajectory(t_eval, yout, info, y_event)
 
@@ -201,6 +224,8 @@ def flow(system, y0, t0, T, variational=False, param=None, rtol=FLOW_RTOL, atol=
         lets y alone choose the steps (faster; Phi is then as accurate as those steps).
     event : as in :func:`integrate`; on an event ``status`` = 1, ``y`` is the state at the
         event and ``t_end`` its time (phi/dy_dp are then None).
+    method : as in :func:`integrate`; 'bdf' only without variational equations (the
+        variational scheme is Rosenbrock's: ValueError otherwise).
 
     Returns
     -------
@@ -216,6 +241,9 @@ def flow(system, y0, t0, T, variational=False, param=None, rtol=FLOW_RTOL, atol=
         raise ValueError('y0 must have shape (%d,)' % n)
     k = param_index(system, param)
     variational = bool(variational) or k >= 0
+    if method == BDF_METHOD and variational:
+        raise ValueError("variational equations (variational=True or param) need a "
+                         "Rosenbrock method ('rodas5p' or 'rodas4'), not 'bdf'")
     m = (n + (1 if k >= 0 else 0)) if variational else 0
     Z = np.zeros((n, m))
     if variational:
@@ -231,10 +259,15 @@ def flow(system, y0, t0, T, variational=False, param=None, rtol=FLOW_RTOL, atol=
     info = np.zeros(rb.NINFO)
     y_event = np.full(n, np.nan)
     p = np.ascontiguousarray(system.p, dtype=float)
-    rb.run(_tableau(method), system.rhs, system.jac, ev, p, y0, t_eval, rtol, atolv,
-           -1.0 if h0 is None else float(h0), -1.0, int(max_steps), use_ev, True,
-           1e-12 * max(1.0, abs(t0 + T)), yout, Z, k, dp, info, y_event,
-           control_var=bool(control_phi))
+    if method == BDF_METHOD:
+        bdf.run(system.rhs, system.jac, ev, p, y0, t_eval, rtol, atolv,
+                -1.0 if h0 is None else float(h0), -1.0, int(max_steps), use_ev, True,
+                1e-12 * max(1.0, abs(t0 + T)), yout, info, y_event)
+    else:
+        rb.run(_tableau(method), system.rhs, system.jac, ev, p, y0, t_eval, rtol, atolv,
+               -1.0 if h0 is None else float(h0), -1.0, int(max_steps), use_ev, True,
+               1e-12 * max(1.0, abs(t0 + T)), yout, Z, k, dp, info, y_event,
+               control_var=bool(control_phi))
     status, msg = _status(info)
     res = FlowResult(y=yout[1].copy(), status=status, message=msg,
                      t_end=float(info[rb.I_TEND]), nsteps=int(info[rb.I_NSTEPS]),

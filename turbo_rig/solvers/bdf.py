@@ -1,0 +1,603 @@
+"""Compiled variable-order BDF/NDF integrator (a numba port of scipy's ``BDF``).
+
+Method
+------
+(Filled in below with the measurements.)
+"""
+import warnings
+
+import numpy as np
+from numba import njit, types
+from numba.core.errors import NumbaExperimentalFeatureWarning
+
+from .linalg import factor_shifted, second_order_split, solve_shifted
+from .rosenbrock import (EPS, I_HLAST, I_NACC, I_NFEV, I_NJEV, I_NLU, I_NOUT, I_NQ,
+                         I_NREJ, I_NSTEPS, I_STATUS, I_TEND, I_TEVENT, MESSAGES, NINFO,
+                         ST_EVENT, ST_HMIN, ST_MAXSTEPS, ST_NONFINITE, ST_OK, ST_SINGULAR,
+                         no_event)
+from .signatures import EVENT_TYPE, JAC_TYPE, MAT, RHS_TYPE, VEC
+
+warnings.filterwarnings('ignore', category=NumbaExperimentalFeatureWarning)
+
+__all__ = ['solve', 'run', 'MAX_ORDER', 'MESSAGES', 'NINFO', 'ST_OK', 'ST_EVENT',
+           'ST_MAXSTEPS', 'ST_HMIN', 'ST_NONFINITE', 'ST_SINGULAR', 'no_event']
+
+MAX_ORDER = 5
+NEWTON_MAXITER = 4
+MIN_FACTOR = 0.2
+MAX_FACTOR = 10.0
+CRATE0 = 0.7                 # LSODA's initial Newton convergence-rate estimate
+#: options of :func:`run` (the ``ctrl`` vector of :func:`solve`, in this order):
+#: ``lu_tol``: keep the LU of I - c J while c changed by at most this fraction (scipy: 0,
+#: i.e. a new LU at every change of h or order); ``hold``: keep h (and the LU) when the
+#: step-size selection proposes a factor in [1, hold) (scipy: 1); ``nls`` > 0: accept the
+#: Newton iterate when ``|dy| * min(1, 1.5 * rate) * error_const <= nls`` (LSODA/CVODE
+#: test in the local-error norm, with the rate estimate carried across steps; scipy: 0,
+#: i.e. its own test against ``newton_tol``, at least two iterations); ``msbp`` > 0: a
+#: fresh Jacobian with every LU and at least every msbp steps (LSODA; scipy: 0, a new J
+#: only after a Newton failure); ``keep_rate``: do not reset the rate estimate at a new
+#: LU (only after a Newton failure); ``safety`` > 0: fixed safety factor of the step-size
+#: selection (scipy: 0.9 * 9 / (8 + Newton iterations)).
+OPTION_NAMES = ('lu_tol', 'hold', 'nls', 'msbp', 'keep_rate', 'safety')
+#: the exact scipy.integrate.BDF algorithm
+SCIPY_OPTIONS = dict(lu_tol=0.0, hold=1.0, nls=0.0, msbp=0, keep_rate=False, safety=0.0)
+#: default: LSODA-like Newton and Jacobian practice (measured in the module docstring)
+DEFAULT_OPTIONS = dict(lu_tol=0.0, hold=1.2, nls=0.07, msbp=20, keep_rate=True,
+                       safety=0.75)
+#: NDF coefficients (Shampine & Reichelt 1997), as scipy
+KAPPA = np.array([0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0])
+GAMMA = np.concatenate(([0.0], np.cumsum(1.0 / np.arange(1, MAX_ORDER + 1))))
+ALPHA = (1.0 - KAPPA) * GAMMA
+ERROR_CONST = KAPPA * GAMMA + 1.0 / np.arange(1, MAX_ORDER + 2)
+
+
+@njit(types.void(types.int64, types.float64, MAT), cache=True)
+def compute_R(order, factor, R):
+    """R[:order+1, :order+1] of scipy's ``compute_R`` (cumulative products, in place)."""
+    k = order + 1
+    for j in range(k):
+        R[0, j] = 1.0
+    for i in range(1, k):
+        R[i, 0] = 0.0
+        for j in range(1, k):
+            R[i, j] = R[i - 1, j] * (i - 1.0 - factor * j) / i
+
+
+@njit(types.void(MAT, types.int64, types.float64, MAT, MAT, MAT, MAT), cache=True)
+def change_D(D, order, factor, R, U, RU, Dtmp):
+    """Rescale the differences D[:order+1] from step h to factor*h (scipy's ``change_D``)."""
+    k = order + 1
+    n = D.shape[1]
+    compute_R(order, factor, R)
+    compute_R(order, 1.0, U)
+    for i in range(k):
+        for j in range(k):
+            s = 0.0
+            for m in range(k):
+                s += R[i, m] * U[m, j]
+            RU[i, j] = s
+    for i in range(k):
+        for c in range(n):
+            Dtmp[i, c] = 0.0
+        for j in range(k):
+            a = RU[j, i]
+            if a != 0.0:
+                for c in range(n):
+                    Dtmp[i, c] += a * D[j, c]
+    for i in range(k):
+        for c in range(n):
+            D[i, c] = Dtmp[i, c]
+
+
+@njit(types.void(types.float64, types.float64, types.float64, types.int64, MAT, VEC),
+      cache=True)
+def dense_eval(tq, tn, h, order, D, out):
+    """BDF interpolant at tq after a step to tn of size h (scipy's ``BdfDenseOutput``)."""
+    n = out.size
+    for i in range(n):
+        out[i] = D[0, i]
+    pr = 1.0
+    for j in range(order):
+        pr *= (tq - (tn - j * h)) / ((j + 1) * h)
+        Dj = D[j + 1]
+        for i in range(n):
+            out[i] += Dj[i] * pr
+
+
+@njit(types.float64(VEC, VEC), cache=True)
+def _rms_scaled(x, scale):
+    """sqrt(mean((x/scale)**2)); inf if not finite."""
+    n = x.size
+    s = 0.0
+    for i in range(n):
+        e = x[i] / scale[i]
+        s += e * e
+    r = np.sqrt(s / n)
+    if not np.isfinite(r):
+        return np.inf
+    return r
+
+
+@njit(types.float64(EVENT_TYPE, VEC, types.float64, types.float64, types.float64,
+                    types.float64, types.int64, MAT, VEC, types.float64), cache=True)
+def locate_event(event, p, t_old, t_new, g0, g1, order, D, yev, ttol):
+    """Root of g(t, y(t)) on the step's interpolant, g(t_old) = g0 > 0 >= g1 = g(t_new).
+
+    Illinois (modified regula falsi) as :func:`turbo_rig.solvers.rosenbrock.locate_event`:
+    returns the right end of the final bracket (g <= 0 there) and the state in ``yev``.
+    """
+    h = t_new - t_old
+    a = 0.0
+    b = 1.0
+    ga = g0
+    gb = g1
+    side = 0
+    for _ in range(200):
+        if (b - a) * h <= ttol:
+            break
+        c = b - gb * (b - a) / (gb - ga)
+        if not (c > a and c < b):
+            c = 0.5 * (a + b)
+        dense_eval(t_old + c * h, t_new, h, order, D, yev)
+        gc = event(t_old + c * h, yev, p)
+        if gc > 0.0:
+            a = c
+            ga = gc
+            if side == -1:
+                gb *= 0.5
+            side = -1
+        else:
+            b = c
+            gb = gc
+            if side == 1:
+                ga *= 0.5
+            side = 1
+    tb = t_new if b == 1.0 else t_old + b * h
+    dense_eval(tb, t_new, h, order, D, yev)
+    return tb
+
+
+CORE_SIG = types.void(RHS_TYPE, JAC_TYPE, EVENT_TYPE, VEC, VEC, VEC, types.float64, VEC,
+                      types.float64, types.float64, types.int64, types.boolean,
+                      types.boolean, types.float64, types.int64, MAT, VEC, VEC,
+                      types.boolean, VEC)
+
+
+@njit(CORE_SIG, cache=True)
+def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, use_event,
+          land, ev_tol, max_order, yout, info, y_event, structure, ctrl):
+    """Integrate from t_eval[0] to t_eval[-1] with variable-order BDF/NDF.
+
+    Same contract as :func:`turbo_rig.solvers.rosenbrock.solve` without variational
+    equations: ``yout`` (nout x n) receives y at each t_eval, ``info`` (NINFO) status and
+    counters, ``y_event`` the state at ``info[I_TEVENT]`` on an event. ``hmax`` <= 0:
+    unbounded; ``h0`` <= 0: automatic first step. ``max_order`` in 1..5.
+    ``structure`` enables the second-order Schur path of the linear algebra.
+    """
+    n = y0.size
+    nout = t_eval.size
+    kmax = min(max(max_order, 1), MAX_ORDER)
+    p = p_in.copy()
+    kappa = np.array([0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0])
+    gam = np.zeros(MAX_ORDER + 1)
+    for k in range(1, MAX_ORDER + 1):
+        gam[k] = gam[k - 1] + 1.0 / k
+    alpha = np.empty(MAX_ORDER + 1)
+    econst = np.empty(MAX_ORDER + 1)
+    for k in range(MAX_ORDER + 1):
+        alpha[k] = (1.0 - kappa[k]) * gam[k]
+        econst[k] = kappa[k] * gam[k] + 1.0 / (k + 1)
+    newton_tol = max(10.0 * EPS / rtol, min(0.03, np.sqrt(rtol)))
+    lu_tol = ctrl[0]
+    hold = ctrl[1]
+    nls = ctrl[2]
+    msbp = ctrl[3]
+    keep_rate = ctrl[4]
+    safety_fix = ctrl[5]
+    crate = CRATE0
+    rate_reset = False
+    jac_nacc = 0
+
+    y = y0.copy()
+    f = np.empty(n)
+    ynew = np.empty(n)
+    ypred = np.empty(n)
+    psi = np.empty(n)
+    dsum = np.empty(n)
+    r = np.empty(n)
+    scale = np.empty(n)
+    ytmp = np.empty(n)
+    D = np.zeros((MAX_ORDER + 3, n))
+    Dtmp = np.empty((MAX_ORDER + 1, n))
+    R = np.empty((MAX_ORDER + 1, MAX_ORDER + 1))
+    Uw = np.empty((MAX_ORDER + 1, MAX_ORDER + 1))
+    RU = np.empty((MAX_ORDER + 1, MAX_ORDER + 1))
+    J = np.empty((n, n))
+    S = np.empty((n, n))
+    piv = np.empty(n, dtype=np.int64)
+    w = np.empty(n)
+    nq = 0
+    if hmax <= 0.0:
+        hmax = np.inf
+
+    for i in range(NINFO):
+        info[i] = 0.0
+    t = t_eval[0]
+    tend = t_eval[nout - 1]
+    info[I_TEVENT] = np.nan
+    nfev = 0
+    njev = 0
+    nlu = 0
+    nsteps = 0
+    nacc = 0
+    nrej = 0
+    status = ST_OK
+
+    iout = 0
+    while iout < nout and t_eval[iout] <= t:
+        for i in range(n):
+            yout[iout, i] = y[i]
+        iout += 1
+
+    rhs(t, y, p, f)
+    nfev += 1
+    for i in range(n):
+        if not (np.isfinite(y[i]) and np.isfinite(f[i])):
+            status = ST_NONFINITE
+    g_old = 1.0
+    if use_event and status == ST_OK:
+        g_old = event(t, y, p)
+        if g_old <= 0.0:
+            status = ST_EVENT
+            info[I_TEVENT] = t
+            for i in range(n):
+                y_event[i] = y[i]
+    if iout >= nout or status != ST_OK:
+        info[I_STATUS] = status
+        info[I_NFEV] = nfev
+        info[I_NOUT] = iout
+        info[I_TEND] = t
+        return
+
+    # initial step: scipy's select_initial_step with error order 1
+    h = h0
+    if h <= 0.0:
+        d0 = 0.0
+        d1 = 0.0
+        for i in range(n):
+            scale[i] = atol[i] + rtol * abs(y[i])
+            d0 += (y[i] / scale[i]) ** 2
+            d1 += (f[i] / scale[i]) ** 2
+        d0 = np.sqrt(d0 / n)
+        d1 = np.sqrt(d1 / n)
+        if d0 < 1e-5 or d1 < 1e-5:
+            ha = 1e-6
+        else:
+            ha = 0.01 * d0 / d1
+        ha = min(ha, tend - t)
+        for i in range(n):
+            ytmp[i] = y[i] + ha * f[i]
+        rhs(t + ha, ytmp, p, r)
+        nfev += 1
+        d2 = 0.0
+        for i in range(n):
+            d2 += ((r[i] - f[i]) / scale[i]) ** 2
+        d2 = np.sqrt(d2 / n) / ha
+        if d1 <= 1e-15 and d2 <= 1e-15:
+            hb = max(1e-6, ha * 1e-3)
+        else:
+            hb = (0.01 / max(d1, d2)) ** 0.5
+        h = min(100.0 * ha, hb, tend - t)
+    h = min(h, hmax)
+
+    jac(t, y, p, J)
+    njev += 1
+    if structure:
+        nq = second_order_split(J)
+        if nq > 0:
+            S = np.empty((n - nq, n - nq))
+            w = np.empty(n - nq)
+    for i in range(n):
+        D[0, i] = y[i]
+        D[1, i] = f[i] * h
+    order = 1
+    n_equal = 0
+    lu_ok = False
+    refac = False
+    c_lu = 1.0
+    h_keep = 0.0           # step size before shortening to land on an output time
+
+    while iout < nout and status == ST_OK:
+        if nsteps >= max_steps:
+            status = ST_MAXSTEPS
+            break
+        min_step = 10.0 * EPS * max(1.0, abs(t))
+        if h > hmax:
+            change_D(D, order, hmax / h, R, Uw, RU, Dtmp)
+            h = hmax
+            n_equal = 0
+            refac = True
+        elif h < min_step:
+            change_D(D, order, min_step / h, R, Uw, RU, Dtmp)
+            h = min_step
+            n_equal = 0
+            refac = True
+        # land on the next output time: stretch by <= 0.01 %, or split the remainder in
+        # two equal steps instead of leaving a tiny last one
+        tout = t_eval[iout] if land else tend
+        hn = h
+        clipped = False
+        if t + 1.0001 * h >= tout:
+            hn = tout - t
+            clipped = True
+        elif t + 2.0 * h > tout:
+            hn = 0.5 * (tout - t)
+        if hn != h:
+            if h_keep == 0.0:
+                h_keep = h
+            change_D(D, order, hn / h, R, Uw, RU, Dtmp)
+            h = hn
+            n_equal = 0
+            refac = True
+
+        current_jac = False
+        accepted = False
+        n_iter = 0
+        tnew = t
+        while True:
+            if h < min_step:
+                status = ST_HMIN
+                break
+            if nsteps >= max_steps:
+                status = ST_MAXSTEPS
+                break
+            tnew = tout if clipped else t + h
+            for i in range(n):
+                s = 0.0
+                for k in range(order + 1):
+                    s += D[k, i]
+                ypred[i] = s
+                scale[i] = atol[i] + rtol * abs(s)
+                s = 0.0
+                for k in range(1, order + 1):
+                    s += D[k, i] * gam[k]
+                psi[i] = s / alpha[order]
+            c = h / alpha[order]
+            converged = False
+            singular = False
+            while not converged:
+                need_lu = not lu_ok or (refac and abs(c - c_lu) > lu_tol * c_lu)
+                if msbp > 0 and not current_jac and (need_lu or nacc - jac_nacc >= msbp):
+                    # LSODA-like: a fresh Jacobian with every factorisation, and at
+                    # least every msbp steps
+                    jac(tnew, ypred, p, J)
+                    njev += 1
+                    jac_nacc = nacc
+                    if structure:
+                        nq_new = second_order_split(J)
+                        if nq_new != nq:
+                            nq = nq_new
+                            S = np.empty((n - nq, n - nq))
+                            w = np.empty(n - nq)
+                    current_jac = True
+                    need_lu = True
+                if need_lu:
+                    nlu += 1
+                    c_lu = c
+                    refac = False
+                    if keep_rate <= 0.0 or rate_reset:
+                        crate = CRATE0
+                        rate_reset = False
+                    if not factor_shifted(J, nq, 1.0 / c, S, piv):
+                        singular = True
+                        break
+                    lu_ok = True
+                # simplified Newton (scipy's solve_bdf_system)
+                for i in range(n):
+                    ynew[i] = ypred[i]
+                    dsum[i] = 0.0
+                dy_old = -1.0
+                for k in range(NEWTON_MAXITER):
+                    n_iter = k + 1
+                    rhs(tnew, ynew, p, f)
+                    nfev += 1
+                    fin = True
+                    for i in range(n):
+                        if not np.isfinite(f[i]):
+                            fin = False
+                    if not fin:
+                        break
+                    icl = 1.0 / c_lu
+                    for i in range(n):
+                        r[i] = (c * f[i] - psi[i] - dsum[i]) * icl
+                    solve_shifted(J, nq, icl, S, piv, r, w)
+                    dy = _rms_scaled(r, scale)
+                    rate = -1.0
+                    if nls > 0.0:
+                        # CVODE-like test with the rate estimate carried across steps
+                        if dy_old >= 0.0:
+                            rate = dy / dy_old
+                            if rate >= 1.0:
+                                break
+                            crate = max(0.3 * crate, rate)
+                        for i in range(n):
+                            ynew[i] += r[i]
+                            dsum[i] += r[i]
+                        if dy * min(1.0, 1.5 * crate) * econst[order] <= nls:
+                            converged = True
+                            break
+                        dy_old = dy
+                        continue
+                    if dy_old >= 0.0:
+                        rate = dy / dy_old
+                        if rate >= 1.0 or \
+                                rate ** (NEWTON_MAXITER - k) / (1.0 - rate) * dy > newton_tol:
+                            break
+                    for i in range(n):
+                        ynew[i] += r[i]
+                        dsum[i] += r[i]
+                    if dy == 0.0 or (rate >= 0.0 and rate / (1.0 - rate) * dy < newton_tol):
+                        converged = True
+                        break
+                    dy_old = dy
+                if not converged:
+                    if current_jac:
+                        break
+                    jac(tnew, ypred, p, J)
+                    njev += 1
+                    if structure:
+                        nq_new = second_order_split(J)
+                        if nq_new != nq:
+                            nq = nq_new
+                            S = np.empty((n - nq, n - nq))
+                            w = np.empty(n - nq)
+                    lu_ok = False
+                    current_jac = True
+                    jac_nacc = nacc
+                    rate_reset = True
+            nsteps += 1
+            if not converged:
+                nrej += 1
+                if singular and 0.5 * h < min_step:
+                    status = ST_SINGULAR
+                    break
+                h *= 0.5
+                change_D(D, order, 0.5, R, Uw, RU, Dtmp)
+                n_equal = 0
+                lu_ok = False
+                clipped = False
+                continue
+            if safety_fix > 0.0:
+                safety = safety_fix
+            else:
+                safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + n_iter)
+            for i in range(n):
+                scale[i] = atol[i] + rtol * abs(ynew[i])
+                r[i] = econst[order] * dsum[i]
+            err = _rms_scaled(r, scale)
+            if err > 1.0:
+                nrej += 1
+                factor = max(MIN_FACTOR, safety * err ** (-1.0 / (order + 1)))
+                h *= factor
+                change_D(D, order, factor, R, Uw, RU, Dtmp)
+                n_equal = 0
+                clipped = False
+                # scipy keeps the LU here (the Newton iteration converged); with the
+                # LSODA-like options it is refactored if c changed by more than lu_tol
+                if nls > 0.0:
+                    refac = True
+            else:
+                accepted = True
+                break
+        if not accepted:
+            break
+        nacc += 1
+        n_equal += 1
+        t_old = t
+        t = tnew
+        for i in range(n):
+            y[i] = ynew[i]
+        # differences of the new interpolating polynomial
+        for i in range(n):
+            D[order + 2, i] = dsum[i] - D[order + 1, i]
+            D[order + 1, i] = dsum[i]
+        for k in range(order, -1, -1):
+            for i in range(n):
+                D[k, i] += D[k + 1, i]
+        if use_event:
+            g_new = event(t, y, p)
+            if g_new <= 0.0:
+                tev = locate_event(event, p, t_old, t, g_old, g_new, order, D, y_event,
+                                   ev_tol)
+                while (not land) and iout < nout and t_eval[iout] < tev:
+                    dense_eval(t_eval[iout], t, h, order, D, ytmp)
+                    for i in range(n):
+                        yout[iout, i] = ytmp[i]
+                    iout += 1
+                info[I_TEVENT] = tev
+                status = ST_EVENT
+                break
+            g_old = g_new
+        if not land:
+            while iout < nout - 1 and t_eval[iout] < t:
+                dense_eval(t_eval[iout], t, h, order, D, ytmp)
+                for i in range(n):
+                    yout[iout, i] = ytmp[i]
+                iout += 1
+        landed = clipped
+        while iout < nout and t_eval[iout] <= t:
+            for i in range(n):
+                yout[iout, i] = y[i]
+            iout += 1
+        selected = False
+        if n_equal >= order + 1:
+            # order and step-size selection (scipy)
+            if order > 1:
+                for i in range(n):
+                    r[i] = econst[order - 1] * D[order, i]
+                err_m = _rms_scaled(r, scale)
+            else:
+                err_m = np.inf
+            if order < kmax:
+                for i in range(n):
+                    r[i] = econst[order + 1] * D[order + 2, i]
+                err_p = _rms_scaled(r, scale)
+            else:
+                err_p = np.inf
+            fm = err_m ** (-1.0 / order) if err_m > 0.0 else np.inf
+            f0 = err ** (-1.0 / (order + 1)) if err > 0.0 else np.inf
+            fp = err_p ** (-1.0 / (order + 2)) if err_p > 0.0 else np.inf
+            delta = 0
+            fbest = fm
+            if f0 > fbest:
+                delta = 1
+                fbest = f0
+            if fp > fbest:
+                delta = 2
+                fbest = fp
+            delta -= 1
+            factor = min(MAX_FACTOR, safety * fbest)
+            if delta != 0 or factor < 1.0 or factor >= hold:
+                order += delta
+                h *= factor
+                change_D(D, order, factor, R, Uw, RU, Dtmp)
+                n_equal = 0
+                refac = True
+                h_keep = 0.0
+                selected = True
+        if landed and h_keep > 0.0 and not selected:
+            # back to the step size from before the landing
+            if h_keep != h:
+                change_D(D, order, h_keep / h, R, Uw, RU, Dtmp)
+                h = h_keep
+                n_equal = 0
+                refac = True
+            h_keep = 0.0
+    info[I_STATUS] = status
+    info[I_NSTEPS] = nsteps
+    info[I_NACC] = nacc
+    info[I_NREJ] = nrej
+    info[I_NFEV] = nfev
+    info[I_NJEV] = njev
+    info[I_NLU] = nlu
+    info[I_NOUT] = iout
+    info[I_TEND] = t
+    info[I_HLAST] = h
+    info[I_NQ] = nq
+
+
+def run(rhs, jac, event, p, y0, t_eval, rtol, atol, h0, hmax, max_steps, use_event, land,
+        ev_tol, yout, info, y_event, max_order=MAX_ORDER, structure=True, **options):
+    """Call :func:`solve` (argument order of :func:`turbo_rig.solvers.rosenbrock.run`).
+
+    ``options``: overrides of :data:`DEFAULT_OPTIONS` (e.g. ``**SCIPY_OPTIONS`` for the
+    exact scipy algorithm).
+    """
+    opts = dict(DEFAULT_OPTIONS)
+    for k, v in options.items():
+        if k not in opts:
+            raise TypeError('unknown BDF option %r (one of %s)' % (k, OPTION_NAMES))
+        opts[k] = v
+    ctrl = np.array([float(opts[k]) for k in OPTION_NAMES])
+    solve(rhs, jac, event, p, y0, t_eval, rtol, atol, h0, hmax, max_steps, use_event, land,
+          ev_tol, int(max_order), yout, info, y_event, bool(structure), ctrl)

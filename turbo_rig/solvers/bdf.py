@@ -1,8 +1,79 @@
-"""Compiled variable-order BDF/NDF integrator (a numba port of scipy's ``BDF``).
+"""Compiled variable-order BDF/NDF integrator: a numba port of scipy's ``BDF``.
 
 Method
 ------
-(Filled in below with the measurements.)
+``scipy.integrate.BDF`` (Shampine & Reichelt's NDF, orders 1..5, quasi-constant step size
+with the backward-difference array D; scipy 1.17 ``_ivp/bdf.py``), step by step:
+
+* NDF coefficients ``kappa = [0, -0.185, -1/9, -0.0823, -0.0415, 0]``,
+  ``alpha = (1 - kappa) gamma``, error constants ``kappa gamma + 1/(k+1)``;
+* predictor ``sum D[:k+1]``; corrector by simplified Newton on
+  ``(I - c J) dy = c f - psi - d``, ``c = h / alpha_k``; the Newton matrix is
+  ``c (I/c - J)``, factored by :func:`~turbo_rig.solvers.linalg.factor_shifted` with
+  shift ``1/c`` (28 x 28 Schur complement for the 56-state rotor, detected by
+  :func:`~turbo_rig.solvers.linalg.second_order_split`) and solved by
+  :func:`~turbo_rig.solvers.linalg.solve_shifted`;
+* error ``error_const_k * d`` in scipy's RMS norm with ``scale = atol + rtol |y_new|``;
+  rejection: ``h *= max(0.2, safety err**(-1/(k+1)))``; after k+1 equal steps the order
+  k-1, k, k+1 with the largest step factor is taken (factor <= 10), D is rescaled by
+  ``change_D``; Newton failure with a current Jacobian halves h.
+
+With ``**SCIPY_OPTIONS`` (see :func:`run`) the core is scipy's algorithm exactly: same
+step, rhs, Jacobian and LU counts on the test systems (tests/test_integrator_bdf.py).
+The default ``DEFAULT_OPTIONS`` change three things after LSODA/CVODE practice, measured
+on the paper rotor (below): scipy's Newton test (``newton_tol = min(0.03, sqrt(rtol))``,
+always >= 2 iterations) becomes the LSODA test of the estimated Newton error in the
+local-error norm (``|dy| min(1, 1.5 rate) error_const <= 0.07``, rate estimate carried
+across steps), so ~1.05 iterations per step instead of ~2.6; the Jacobian is
+re-evaluated at the predicted state with every new LU and at least every 20 steps (scipy
+reuses J until Newton fails; with one-iteration Newton a stale J costs 30 % more steps
+and three times the rejections); the step-size safety factor is a fixed 0.75 (scipy's
+``0.9 * 9 / (8 + iterations)`` is 0.9 with one iteration: 3x the rejections) and a
+proposed increase below 1.2 keeps h (and the LU).
+
+Output times (``land=True``) are hit exactly: a step that would end within 0.01 % of the
+next output is stretched or shortened to it (D rescaled), a remainder shorter than two
+steps is split into two equal steps (no tiny last step), and after landing the step size
+from before the landing is restored. With ``land=False`` intermediate outputs come from
+the step's BDF interpolating polynomial (scipy's ``BdfDenseOutput``). Events are checked
+after each accepted step and located on the same polynomial (Illinois, as
+:func:`turbo_rig.solvers.rosenbrock.locate_event`). Info vector, status codes and
+messages are those of :mod:`turbo_rig.solvers.rosenbrock`.
+
+Stability caveat: BDF/NDF of orders >= 3 are not A-stable (BDF3/4/5 stability angles
+86, 73, 52 degrees, NDF slightly smaller). The rotor's shaft modes are lightly damped
+(eigenvalues close to the imaginary axis, at omega_bar = 10 -0.03 +- 2.5i, -0.06 +- 4.3i
+and a weakly unstable whirl pair +0.09 +- 1.05i in model units); with |lambda h| ~ 0.01
+there they lie well inside the stability regions, but a much larger step (loose rtol,
+large hmax, slow dynamics) would meet the boundary where the method itself damps or
+excites them. The rings' stiff real eigenvalues (-3,000, -2e4) are harmless (BDF is
+L(alpha)-stable and stiffly decaying). Rodas5P (L-stable) stays the default for this
+reason and for the variational equations (``flow(variational=True)`` is Rosenbrock-only).
+
+Measured (paper rotor, omega_bar = 10, 20 settling revolutions at rtol 1e-10, then 50
+revolutions, strobe samples at t = k T; error: max over samples and scaled states
+against Rodas5P rtol 1e-11; atol = rtol/100; CPU: time.process_time, best of 2, per 50
+revolutions; real-time factor = 50 T time_scale (0.100 s) / CPU):
+
+=====================  ======  =========  =======  ======  ======  =======  =========
+method, rtol           CPU s   steps/rev  rhs/rev  LU/rev  J/rev   error    real time
+=====================  ======  =========  =======  ======  ======  =======  =========
+BDF 1e-6               0.085   331        353      80      75      1.2e-4   1.17
+BDF 3e-7               0.088   382        403      85      82      4.0e-5   1.14
+BDF 1e-7               0.099   437        456      89      86      1.8e-5   1.01
+BDF 3e-8               0.118   507        525      96      94      8.5e-6   0.85
+BDF 1e-7 (scipy alg.)  0.145   427        1120     117     43      1.9e-5   0.69
+Rodas5P 1e-6           0.299   237        2145     239     237     2.5e-6   0.34
+Rodas5P 2e-6           0.255   203        1843     205     203     9.2e-6   0.39
+scipy LSODA 1e-6       0.442   487        679      74      74      3.3e-5   0.23
+=====================  ======  =========  =======  ======  ======  =======  =========
+
+At equal strobe accuracy (~1e-5: BDF 3e-8 against Rodas5P 2e-6) the BDF is 2.2x faster
+than the compiled Rodas5P; at 1e-7 (error 1.8e-5) it runs at real time. (Over the first
+5-10 revolutions the BDF errors are 2-3x smaller; they grow with time along the weakly
+unstable whirl, Rodas5P's do not.) Costs per call in compiled code at the time of the
+measurement: rhs ~1.8 us, Jacobian ~3.6 us, 28 x 28 Schur LU ~6 us, solve ~1.4 us, event
+~0.2 us; a BDF step costs ~4.6 us, a Rodas5P step ~25 us.
 """
 import warnings
 
@@ -27,23 +98,28 @@ NEWTON_MAXITER = 4
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
 CRATE0 = 0.7                 # LSODA's initial Newton convergence-rate estimate
-#: options of :func:`run` (the ``ctrl`` vector of :func:`solve`, in this order):
-#: ``lu_tol``: keep the LU of I - c J while c changed by at most this fraction (scipy: 0,
-#: i.e. a new LU at every change of h or order); ``hold``: keep h (and the LU) when the
-#: step-size selection proposes a factor in [1, hold) (scipy: 1); ``nls`` > 0: accept the
-#: Newton iterate when ``|dy| * min(1, 1.5 * rate) * error_const <= nls`` (LSODA/CVODE
-#: test in the local-error norm, with the rate estimate carried across steps; scipy: 0,
-#: i.e. its own test against ``newton_tol``, at least two iterations); ``msbp`` > 0: a
-#: fresh Jacobian with every LU and at least every msbp steps (LSODA; scipy: 0, a new J
-#: only after a Newton failure); ``keep_rate``: do not reset the rate estimate at a new
-#: LU (only after a Newton failure); ``safety`` > 0: fixed safety factor of the step-size
-#: selection (scipy: 0.9 * 9 / (8 + Newton iterations)).
-OPTION_NAMES = ('lu_tol', 'hold', 'nls', 'msbp', 'keep_rate', 'safety')
+# Options of :func:`run` (the ``ctrl`` vector of :func:`solve`, in OPTION_NAMES order):
+#   lu_tol     keep the LU of I - c J while c changed by at most this fraction (scipy 0:
+#              a new LU at every change of h or order)
+#   hold       keep h (and the LU) when the step-size selection proposes no order change
+#              and a factor in [hold_lo, hold) (scipy 1: never)
+#   nls        > 0: accept the Newton iterate when |dy| min(1, 1.5 rate) error_const <= nls
+#              (LSODA/CVODE test in the local-error norm, rate estimate carried across
+#              steps; scipy 0: its own test against newton_tol, >= 2 iterations)
+#   msbp       > 0: a fresh Jacobian at least every msbp steps (LSODA; scipy 0: a new J
+#              only after a Newton failure)
+#   keep_rate  do not reset the rate estimate at a new LU (only after a Newton failure)
+#   safety     > 0: fixed safety factor of the step-size selection (scipy 0: the factor
+#              0.9 * 9 / (8 + Newton iterations))
+#   jac_lu     (msbp > 0) evaluate the Jacobian with every LU, at the predicted state
+#   hold_lo    lower end of the hold interval (scipy 1)
+OPTION_NAMES = ('lu_tol', 'hold', 'nls', 'msbp', 'keep_rate', 'safety', 'jac_lu', 'hold_lo')
 #: the exact scipy.integrate.BDF algorithm
-SCIPY_OPTIONS = dict(lu_tol=0.0, hold=1.0, nls=0.0, msbp=0, keep_rate=False, safety=0.0)
+SCIPY_OPTIONS = dict(lu_tol=0.0, hold=1.0, nls=0.0, msbp=0, keep_rate=False, safety=0.0,
+                     jac_lu=False, hold_lo=1.0)
 #: default: LSODA-like Newton and Jacobian practice (measured in the module docstring)
 DEFAULT_OPTIONS = dict(lu_tol=0.0, hold=1.2, nls=0.07, msbp=20, keep_rate=True,
-                       safety=0.75)
+                       safety=0.75, jac_lu=True, hold_lo=1.0)
 #: NDF coefficients (Shampine & Reichelt 1997), as scipy
 KAPPA = np.array([0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0])
 GAMMA = np.concatenate(([0.0], np.cumsum(1.0 / np.arange(1, MAX_ORDER + 1))))
@@ -194,6 +270,8 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
     msbp = ctrl[3]
     keep_rate = ctrl[4]
     safety_fix = ctrl[5]
+    jac_lu = ctrl[6] > 0.0
+    hold_lo = ctrl[7]
     crate = CRATE0
     rate_reset = False
     jac_nacc = 0
@@ -367,7 +445,8 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
             singular = False
             while not converged:
                 need_lu = not lu_ok or (refac and abs(c - c_lu) > lu_tol * c_lu)
-                if msbp > 0 and not current_jac and (need_lu or nacc - jac_nacc >= msbp):
+                if msbp > 0 and not current_jac and \
+                        ((need_lu and jac_lu) or nacc - jac_nacc >= msbp):
                     # LSODA-like: a fresh Jacobian with every factorisation, and at
                     # least every msbp steps
                     jac(tnew, ypred, p, J)
@@ -466,6 +545,7 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
                 n_equal = 0
                 lu_ok = False
                 clipped = False
+                h_keep = 0.0
                 continue
             if safety_fix > 0.0:
                 safety = safety_fix
@@ -482,6 +562,7 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
                 change_D(D, order, factor, R, Uw, RU, Dtmp)
                 n_equal = 0
                 clipped = False
+                h_keep = 0.0
                 # scipy keeps the LU here (the Newton iteration converged); with the
                 # LSODA-like options it is refactored if c changed by more than lu_tol
                 if nls > 0.0:
@@ -557,7 +638,7 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
                 fbest = fp
             delta -= 1
             factor = min(MAX_FACTOR, safety * fbest)
-            if delta != 0 or factor < 1.0 or factor >= hold:
+            if delta != 0 or factor < hold_lo or factor >= hold:
                 order += delta
                 h *= factor
                 change_D(D, order, factor, R, Uw, RU, Dtmp)

@@ -9,6 +9,7 @@
   (falling body; film contact of the rotor), max_steps, max_order, hmax, bad input.
 """
 import os
+import subprocess
 import sys
 
 import numpy as np
@@ -225,6 +226,17 @@ def test_bad_input():
         _run(s, np.zeros(2), [0.0, 1.0], 1e-6, 1e-8, newton=1)
 
 
+def test_single_and_repeated_output_times():
+    s = ss.duffing_system()
+    tr = integrate(s, np.array([1.0, 0.0]), [0.5], method='bdf')
+    assert tr.status == 0 and np.array_equal(tr.t, [0.5]) and tr.nsteps == 0
+    t = [0.0, 1.0, 1.0, 2.0]
+    tr = integrate(s, np.array([1.0, 0.0]), t, rtol=1e-9, atol=1e-11, method='bdf')
+    ref = integrate(s, np.array([1.0, 0.0]), t, rtol=1e-11, atol=1e-13)
+    assert np.array_equal(tr.t, t) and np.array_equal(tr.y[1], tr.y[2])
+    assert np.max(np.abs(tr.y - ref.y)) < 1e-6
+
+
 def test_flow_without_variational_equations():
     s = ss.duffing_system()
     y0 = np.array([0.8, -0.4])
@@ -233,6 +245,28 @@ def test_flow_without_variational_equations():
     b = flow(s, y0, 0.0, T)
     assert a.status == 0 and a.phi is None
     assert np.max(np.abs(a.y - b.y)) < 1e-6
+
+
+CACHE_CHECK = r'''
+import sys, numpy as np
+sys.path.insert(0, sys.argv[1])
+from turbo_rig.solvers import bdf
+from turbo_rig.solvers.integrate import integrate
+import stiff_systems as ss
+tr = integrate(ss.duffing_system(), np.array([1.0, 0.0]), [0.0, 1.0], method='bdf')
+st = bdf.solve.stats
+print(sum(st.cache_hits.values()), sum(st.cache_misses.values()), len(bdf.solve.signatures),
+      tr.status)
+'''
+
+
+def test_compiled_core_is_loaded_from_cache_in_a_new_process():
+    here = os.path.dirname(os.path.abspath(__file__))
+    integrate(ss.duffing_system(), np.array([1.0, 0.0]), [0.0, 1.0], method='bdf')
+    out = subprocess.run([sys.executable, '-c', CACHE_CHECK, here], capture_output=True,
+                         text=True, timeout=300, check=True).stdout.split()
+    hits, misses, nsig, status = map(int, out[-4:])
+    assert hits >= 1 and misses == 0 and nsig == 1 and status == 0
 
 
 # --- paper rotor ------------------------------------------------------------------------

@@ -20,13 +20,13 @@ with the backward-difference array D; scipy 1.17 ``_ivp/bdf.py``), step by step:
 
 With ``**SCIPY_OPTIONS`` (see :func:`run`) the core is scipy's algorithm exactly: same
 step, rhs, Jacobian and LU counts on the test systems (tests/test_integrator_bdf.py).
-The default ``DEFAULT_OPTIONS`` change three things after LSODA/CVODE practice, measured
+The default ``DEFAULT_OPTIONS`` change four things after LSODA/CVODE practice, measured
 on the paper rotor (below): scipy's Newton test (``newton_tol = min(0.03, sqrt(rtol))``,
 always >= 2 iterations) becomes the LSODA test of the estimated Newton error in the
 local-error norm (``|dy| min(1, 1.5 rate) error_const <= 0.07``, rate estimate carried
 across steps), so ~1.05 iterations per step instead of ~2.6; the Jacobian is
 re-evaluated at the predicted state with every new LU and at least every 20 steps (scipy
-reuses J until Newton fails; with one-iteration Newton a stale J costs 30 % more steps
+reuses J until Newton fails; with one-iteration Newton a stale J costs 20-25 % more steps
 and three times the rejections); the step-size safety factor is a fixed 0.75 (scipy's
 ``0.9 * 9 / (8 + iterations)`` is 0.9 with one iteration: 3x the rejections) and a
 proposed increase below 1.2 keeps h (and the LU).
@@ -40,8 +40,8 @@ after each accepted step and located on the same polynomial (Illinois, as
 :func:`turbo_rig.solvers.rosenbrock.locate_event`). Info vector, status codes and
 messages are those of :mod:`turbo_rig.solvers.rosenbrock`.
 
-Stability caveat: BDF/NDF of orders >= 3 are not A-stable (BDF3/4/5 stability angles
-86, 73, 52 degrees, NDF slightly smaller). The rotor's shaft modes are lightly damped
+Stability caveat: BDF/NDF of orders >= 3 are not A-stable (stability angles BDF3/4/5:
+86, 73, 52 degrees; NDF3/4: 80, 66 degrees). The rotor's shaft modes are lightly damped
 (eigenvalues close to the imaginary axis, at omega_bar = 10 -0.03 +- 2.5i, -0.06 +- 4.3i
 and a weakly unstable whirl pair +0.09 +- 1.05i in model units); with |lambda h| ~ 0.01
 there they lie well inside the stability regions, but a much larger step (loose rtol,
@@ -52,28 +52,36 @@ reason and for the variational equations (``flow(variational=True)`` is Rosenbro
 
 Measured (paper rotor, omega_bar = 10, 20 settling revolutions at rtol 1e-10, then 50
 revolutions, strobe samples at t = k T; error: max over samples and scaled states
-against Rodas5P rtol 1e-11; atol = rtol/100; CPU: time.process_time, best of 2, per 50
-revolutions; real-time factor = 50 T time_scale (0.100 s) / CPU):
+against Rodas5P rtol 1e-11; atol = rtol/100; CPU: time.process_time, best of 3 in an
+interleaved run on a shared 2-core machine; real-time factor = 50 T time_scale (0.100 s
+of physical time) / CPU):
 
 =====================  ======  =========  =======  ======  ======  =======  =========
 method, rtol           CPU s   steps/rev  rhs/rev  LU/rev  J/rev   error    real time
 =====================  ======  =========  =======  ======  ======  =======  =========
-BDF 1e-6               0.085   331        353      80      75      1.2e-4   1.17
-BDF 3e-7               0.088   382        403      85      82      4.0e-5   1.14
-BDF 1e-7               0.099   437        456      89      86      1.8e-5   1.01
-BDF 3e-8               0.118   507        525      96      94      8.5e-6   0.85
-BDF 1e-7 (scipy alg.)  0.145   427        1120     117     43      1.9e-5   0.69
-Rodas5P 1e-6           0.299   237        2145     239     237     2.5e-6   0.34
-Rodas5P 2e-6           0.255   203        1843     205     203     9.2e-6   0.39
-scipy LSODA 1e-6       0.442   487        679      74      74      3.3e-5   0.23
+BDF 1e-6               0.098   331        351      80      75      9.9e-5   1.03
+BDF 3e-7               0.096   382        402      85      82      4.0e-5   1.05
+BDF 1e-7               0.123   436        454      89      86      1.4e-5   0.81
+BDF 3e-8               0.119   507        525      96      94      8.5e-6   0.84
+BDF 1e-7 (scipy alg.)  0.177   422        1100     117     42      3.1e-5   0.57
+Rodas5P 1e-6           0.345   237        2145     239     237     2.5e-6   0.29
+Rodas5P 2e-6           0.380   203        1842     205     203     9.2e-6   0.26
+scipy LSODA 1e-6       0.610   487        679      74      74      3.3e-5   0.16
 =====================  ======  =========  =======  ======  ======  =======  =========
 
-At equal strobe accuracy (~1e-5: BDF 3e-8 against Rodas5P 2e-6) the BDF is 2.2x faster
-than the compiled Rodas5P; at 1e-7 (error 1.8e-5) it runs at real time. (Over the first
-5-10 revolutions the BDF errors are 2-3x smaller; they grow with time along the weakly
-unstable whirl, Rodas5P's do not.) Costs per call in compiled code at the time of the
-measurement: rhs ~1.8 us, Jacobian ~3.6 us, 28 x 28 Schur LU ~6 us, solve ~1.4 us, event
-~0.2 us; a BDF step costs ~4.6 us, a Rodas5P step ~25 us.
+At equal strobe accuracy (~1e-5: BDF 3e-8 against Rodas5P 2e-6) the BDF is 3.2x faster
+than the compiled Rodas5P in this run (2.2x in a quieter one: BDF 3e-8 0.118 s, 1e-7
+0.099 s = real time, Rodas5P 2e-6 0.255 s): a BDF step costs ~1.04 rhs calls and
+solves and 0.2 Jacobians and LUs, a Rodas5P step 9 rhs, 8 solves, 1 Jacobian, 1 LU, for
+2.5x fewer steps. The errors jitter by ~25 %
+between runs (the fast-math linear algebra rounds differently with array alignment, and
+the step sequence follows); over the first 5-10 revolutions they are 2-3x smaller, then
+grow along the weakly unstable whirl, Rodas5P's do not. At omega_bar 5, 15 and 20 (10
+revolutions) the BDF at rtol 1e-7 needs 700-750 steps/rev, errors 5e-6..1.4e-5, 2.4-2.9x
+less CPU than Rodas5P 2e-6, which is more accurate there (4e-7..4e-6); at omega_bar 2
+(BDF 1,200 steps/rev, error 6e-6; Rodas5P 2e-7) only 1.3x less.
+Restarting every revolution (chunked calls as in the rig simulator) costs ~3 % more
+steps (order 1 again); every quarter revolution ~10 %.
 """
 import warnings
 

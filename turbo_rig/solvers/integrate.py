@@ -5,7 +5,8 @@
 :class:`~turbo_rig.solvers.base.FlowResult` with y(t0+T) and optionally the monodromy
 Phi = dY(t0+T)/dY(t0) and dY(t0+T)/dp_k. The methods (Rodas5P by default, Rodas4), the
 error control and the variational scheme are described in
-:mod:`turbo_rig.solvers.rosenbrock`.
+:mod:`turbo_rig.solvers.rosenbrock`; ``method='bdf'`` selects the variable-order BDF/NDF of
+:mod:`turbo_rig.solvers.bdf` (time responses and flows without variational equations).
 
 Tolerances are applied exactly as in scipy: a step is accepted when the RMS over the states
 of ``err_i / (atol_i + rtol * max(|y_old_i|, |y_new_i|))`` is <= 1 (states are the system's

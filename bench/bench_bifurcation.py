@@ -37,11 +37,13 @@ def main(argv=None):
     ap.add_argument('--atol', type=float, default=None)
     ap.add_argument('--baseline-speeds', type=float, nargs='+', default=[1.0, 5.5, 10.0])
     ap.add_argument('--baseline-revs', type=int, default=3)
+    ap.add_argument('--method', default=None, choices=('rodas5p', 'rodas4', 'bdf'),
+                    help='integrator (default: the config solver.method)')
     ap.add_argument('--out', default=None, help='NPZ of the sweep (optional)')
     a = ap.parse_args(argv)
 
     from turbo_rig.analysis.response import POLISH_REVS as POLISH
-    from turbo_rig.analysis.response import steady_state, tolerances
+    from turbo_rig.analysis.response import solver_method, steady_state, tolerances
     from turbo_rig.analysis.static import static_equilibrium
     from turbo_rig.analysis.sweep import bifurcation_sweep
     from turbo_rig.model.system import build_model
@@ -50,9 +52,11 @@ def main(argv=None):
 
     model = build_model(a.config)
     rtol, atol = tolerances(model, a.rtol, a.atol)
-    steady_state(model, 3.0, n_transient=1, n_keep=1, samples_per_rev=8)   # JIT warm-up
-    print('config %s, rtol %g, atol %g, transient rtol %g, load average %s'
-          % (os.path.basename(a.config), rtol, atol, a.transient_rtol or rtol,
+    method = solver_method(model, a.method)
+    steady_state(model, 3.0, n_transient=1, n_keep=1, samples_per_rev=8,
+                 method=method)    # JIT warm-up
+    print('config %s, method %s, rtol %g, atol %g, transient rtol %g, load average %s'
+          % (os.path.basename(a.config), method, rtol, atol, a.transient_rtol or rtol,
              ' '.join('%.2f' % v for v in os.getloadavg())))
 
     # ---- scipy baseline vs compiled, same start, same output grid, same run (CPU time);
@@ -70,7 +74,7 @@ def main(argv=None):
                 continue
             te = (T / spr) * np.arange(a.baseline_revs * spr + 1)
             t0 = time.process_time()
-            rc = integrate(sysm, y0, te, rtol=rt, atol=at)
+            rc = integrate(sysm, y0, te, rtol=rt, atol=at, method=method)
             tc = time.process_time() - t0
             t0 = time.process_time()
             rs = integrate_scipy(sysm, y0, te, method='LSODA', rtol=rt, atol=at)
@@ -100,7 +104,8 @@ def main(argv=None):
                             samples_per_rev=a.spr, warm=True, jobs=a.jobs, settle=a.settle,
                             rtol=rtol, atol=atol, progress=sys.stderr.isatty(),
                             transient_rtol=a.transient_rtol or None,
-                            transient_atol=(a.transient_rtol * 1e-2) or None)
+                            transient_atol=(a.transient_rtol * 1e-2) or None,
+                            method=method)
     wall = time.perf_counter() - t0
     ru1 = resource.getrusage(resource.RUSAGE_SELF)
     rc1 = resource.getrusage(resource.RUSAGE_CHILDREN)

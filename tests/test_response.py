@@ -194,3 +194,31 @@ def test_loose_transient_tolerance_reaches_the_same_attractor_cheaper(model):
     assert np.max(np.abs(a.strobe - b.strobe)) < 1e-5
     assert b.stats['nsteps'] < 0.7 * a.stats['nsteps']
     assert b.stats['transient_revs'] == 40
+
+
+def test_bdf_method_same_steady_response_and_contact(model):
+    """solver method 'bdf': the same linear harmonic response (closed form) as the default
+    Rosenbrock path, the contact event reported the same way, and a bad name rejected."""
+    wb = 3.0
+    Y = linear_response(model, wb, SMALL)
+    r = steady_state(model, wb, n_transient=60, n_keep=8, samples_per_rev=32, rtol=1e-8,
+                     atol=1e-11, params=SMALL, method='bdf')
+    assert r.status == 'ok' and r.stats['method'] == 'bdf'
+    assert r.motion.kind == 'period-1'
+    phi = 2 * np.pi * np.arange(len(r.t)) / 32
+    for b, info in enumerate(model.bearings):
+        xj, _ = model.journal_position(Y, b)
+        c = order_phasor(r.journal[info.name][:, 0] - r.journal[info.name][:, 0].mean(),
+                         phi).coef
+        assert abs(c - xj) <= 1e-4 * abs(xj), (info.name, c, xj)
+    cfg = load_config(CFG)
+    cfg['contact']['eccentricity_limit'] = 0.75
+    m = build_model(cfg)
+    a = steady_state(m, 5.0, n_transient=30, n_keep=4, samples_per_rev=16)
+    b = steady_state(m, 5.0, n_transient=30, n_keep=4, samples_per_rev=16, method='bdf')
+    assert a.status == b.status == 'contact'
+    assert b.contact['film'] == a.contact['film']
+    assert b.contact['eccentricity'] == pytest.approx(0.75, abs=1e-6)
+    assert b.contact['time_s'] == pytest.approx(a.contact['time_s'], rel=1e-3)
+    with pytest.raises(ConfigError, match='solver.method'):
+        steady_state(model, wb, n_transient=1, n_keep=1, method='euler')

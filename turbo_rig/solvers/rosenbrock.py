@@ -78,7 +78,8 @@ import numpy as np
 from numba import njit, types
 from numba.core.errors import NumbaExperimentalFeatureWarning
 
-from .linalg import IVEC, factor_shifted, lu_solve_mat, second_order_split, solve_shifted
+from .linalg import (IVEC, factor_shifted_sym, lu_solve_mat_sym, second_order_split,
+                     solve_shifted_sym, sym_fwork_size, sym_iwork_size)
 from .signatures import EVENT_SIG, EVENT_TYPE, JAC_TYPE, MAT, RHS_TYPE, VEC
 
 # first-class function types are "experimental" in numba; they are the project's contract
@@ -263,14 +264,14 @@ def _matmul(a, b, out):
 
 
 STAGES_SIG = types.float64(RHS_TYPE, VEC, types.float64, VEC, VEC, VEC, MAT, types.int64,
-                           types.float64, MAT, IVEC, VEC, types.float64, MAT, VEC, VEC, VEC,
-                           VEC, types.float64, MAT, MAT, VEC, VEC, VEC, VEC)
+                           types.float64, MAT, IVEC, IVEC, VEC, types.float64, MAT, VEC, VEC,
+                           VEC, VEC, types.float64, MAT, MAT, VEC, VEC, VEC, VEC)
 
 
 @njit(STAGES_SIG, cache=True)
-def ros_stages(rhs, p, t, y, f0, ft, J, nq, d, S, piv, w, h, U, ytmp, fs, ynew, atol,
+def ros_stages(rhs, p, t, y, f0, ft, J, nq, d, S, piv, iw, w, h, U, ytmp, fs, ynew, atol,
                rtol, ta, tC, tc, td, tb, te):
-    """One Rosenbrock step from (t, y) with E = d I - J factored in (S, piv, nq).
+    """One Rosenbrock step from (t, y) with E = d I - J factored in (S, piv, iw, nq).
 
     Fills U (s x n) and ynew; returns the scaled error norm. s - 1 rhs calls.
     """
@@ -300,7 +301,7 @@ def ros_stages(rhs, p, t, y, f0, ft, J, nq, d, S, piv, w, h, U, ytmp, fs, ynew, 
                 Uj = U[j]
                 for i in range(n):
                     Ui[i] += cij * Uj[i]
-        solve_shifted(J, nq, d, S, piv, Ui, w)
+        solve_shifted_sym(J, nq, d, S, piv, iw, Ui, w)
     for i in range(n):
         ynew[i] = y[i]
         ytmp[i] = 0.0
@@ -406,15 +407,51 @@ def _solve_inv(nq, d, Sinv, Kc, R, T1, T2, W):
             R[nq + i, c] = W[i, c]
 
 
+@njit(types.void(VEC, VEC, types.float64, VEC, types.float64, MAT, VEC, types.int64,
+                 types.int64), cache=True, fastmath={'reassoc', 'contract', 'nsz', 'arcp'})
+def _comb(out, x, ax, y, ay, Vf, cf, j0, j1):
+    """out = ax x + ay y + sum_{j0 <= j < j1} cf[j] Vf[j], three terms per pass.
+
+    The flat n*m combinations of the variational stages are memory-bound: fusing the
+    terms cuts the passes over the arrays from j1 - j0 + 1 to about (j1 - j0) / 3 + 1.
+    """
+    nm = out.size
+    for k in range(nm):
+        out[k] = ax * x[k] + ay * y[k]
+    j = j0
+    while j + 3 <= j1:
+        c0 = cf[j]
+        c1 = cf[j + 1]
+        c2 = cf[j + 2]
+        v0 = Vf[j]
+        v1 = Vf[j + 1]
+        v2 = Vf[j + 2]
+        for k in range(nm):
+            out[k] += c0 * v0[k] + c1 * v1[k] + c2 * v2[k]
+        j += 3
+    if j + 2 == j1:
+        c0 = cf[j]
+        c1 = cf[j + 1]
+        v0 = Vf[j]
+        v1 = Vf[j + 1]
+        for k in range(nm):
+            out[k] += c0 * v0[k] + c1 * v1[k]
+    elif j + 1 == j1:
+        c0 = cf[j]
+        v0 = Vf[j]
+        for k in range(nm):
+            out[k] += c0 * v0[k]
+
+
 VAR_SIG = types.float64(RHS_TYPE, JAC_TYPE, VEC, types.float64, VEC, VEC, VEC, MAT,
-                        types.int64, types.float64, MAT, IVEC, MAT, types.float64, MAT, MAT,
+                        types.int64, types.float64, MAT, IVEC, IVEC, MAT, types.float64, MAT, MAT,
                         VEC, VEC, types.float64, MAT, MAT, types.float64[:, :, ::1],
                         types.float64[:, :, ::1], MAT, MAT, MAT, MAT, types.int64,
                         types.float64, MAT, VEC, VEC, VEC, VEC, MAT, MAT, VEC, VEC, VEC, VEC)
 
 
 @njit(VAR_SIG, cache=True)
-def var_stages(rhs, jac, p, t, y, f0, ynew, J, nq, d, S, piv, W, h, U, K, ytmp, fs, rtol,
+def var_stages(rhs, jac, p, t, y, f0, ynew, J, nq, d, S, piv, iw, W, h, U, K, ytmp, fs, rtol,
                Z, Znew, V, A, Zs, F, Ft, Jw, kparam, dp, G, ga, gb, atol, fcount, ta, tC,
                tc, td, tb, te):
     """Advance Z = [Phi | s] over the accepted y-step (same E); returns the Phi error norm.
@@ -430,12 +467,13 @@ def var_stages(rhs, jac, p, t, y, f0, ynew, J, nq, d, S, piv, W, h, U, K, ytmp, 
     has_p = kparam >= 0
     pc = m - 1
     # explicit inverse of the (Schur-reduced) E for the n x m solves: BLAS products are
-    # ~10x faster here than substitution loops; E is well conditioned (shifted by 1/(h g))
+    # faster here than substitution loops, sparse or dense (measured, see the module
+    # docstring); E is well conditioned (shifted by 1/(h g))
     ms = n - nq
     Sinv = np.zeros((ms, ms))
     for i in range(ms):
         Sinv[i, i] = 1.0
-    lu_solve_mat(S, piv, Sinv)
+    lu_solve_mat_sym(S, piv, iw, Sinv)
     Kc = np.empty((ms, max(nq, 1)))
     for i in range(ms):
         for j in range(nq):
@@ -445,6 +483,9 @@ def var_stages(rhs, jac, p, t, y, f0, ynew, J, nq, d, S, piv, W, h, U, K, ytmp, 
     Wn = np.empty((n if nq == 0 else ms, m))
     Al = np.empty((ms, n))
     Flo = np.empty((ms, m))
+    Jm = np.empty((n, n))
+    cf = np.empty(ns)
+    gp = np.empty(n)
     # Jacobians (and df/dp) at the stage times from the continuous extension
     for st in range(ns):
         src = -1
@@ -474,31 +515,45 @@ def var_stages(rhs, jac, p, t, y, f0, ynew, J, nq, d, S, piv, W, h, U, K, ytmp, 
             fcount[0] += 2.0
             for i in range(n):
                 G[st, i] = ga[i]
-    # Ft = dA/dt Z + dG/dt along the trajectory: central difference over +-delta
+    # Ft = dA/dt Z + dG/dt along the trajectory: central difference over +-delta, as
+    # one product (J(t+delta) - J(t-delta)) Z / (2 delta) (rows 0..nq-1 of the
+    # difference vanish when both Jacobians have the second-order form)
     delta = max(1e-3 * h, 1e3 * EPS * max(1.0, abs(t)))
+    inv2d = 0.5 / delta
     for i in range(n):
         ytmp[i] = y[i] + delta * f0[i]
     jac(t + delta, ytmp, p, Jw)
-    _jz(Jw, nq, Z, Ft, Al, Flo)
     if has_p:
-        dfdp(rhs, p, kparam, dp, t + delta, ytmp, ga, gb)
-        for i in range(n):
-            Ft[i, pc] += ga[i]
+        dfdp(rhs, p, kparam, dp, t + delta, ytmp, gp, gb)
     for i in range(n):
         ytmp[i] = y[i] - delta * f0[i]
-    jac(t - delta, ytmp, p, Jw)
-    _jz(Jw, nq, Z, F, Al, Flo)
+    jac(t - delta, ytmp, p, Jm)
     if has_p:
         dfdp(rhs, p, kparam, dp, t - delta, ytmp, ga, gb)
-        for i in range(n):
-            F[i, pc] += ga[i]
         fcount[0] += 4.0
     fcount[1] += 2.0
-    inv2d = 0.5 / delta
-    for i in range(n):
-        for c in range(m):
-            Ft[i, c] = (Ft[i, c] - F[i, c]) * inv2d
-    # stages (flat views of the n x m matrices so the combinations vectorise)
+    r0 = 0
+    if nq > 0 and second_order_split(Jw) == nq and second_order_split(Jm) == nq:
+        r0 = nq
+        for i in range(nq):
+            for c in range(m):
+                Ft[i, c] = 0.0
+    mr = n - r0
+    Jd = Al if r0 > 0 else Jw
+    for i in range(mr):
+        for j in range(n):
+            Jd[i, j] = (Jw[r0 + i, j] - Jm[r0 + i, j]) * inv2d
+    if r0 > 0:
+        np.dot(Al, Z, Flo)
+        for i in range(mr):
+            for c in range(m):
+                Ft[r0 + i, c] = Flo[i, c]
+    else:
+        np.dot(Jw, Z, Ft)
+    if has_p:
+        for i in range(n):
+            Ft[i, pc] += (gp[i] - ga[i]) * inv2d
+    # stages (flat views of the n x m matrices; fused combinations, see _comb)
     nm = n * m
     Zf = Z.reshape(nm)
     Zsf = Zs.reshape(nm)
@@ -506,36 +561,29 @@ def var_stages(rhs, jac, p, t, y, f0, ynew, J, nq, d, S, piv, W, h, U, K, ytmp, 
     Ftf = Ft.reshape(nm)
     Vf = V.reshape((ns, nm))
     for st in range(ns):
-        for k in range(nm):
-            Zsf[k] = Zf[k]
-        for j in range(st):
-            aij = ta[st, j]
-            if aij != 0.0:
-                for k in range(nm):
-                    Zsf[k] += aij * Vf[j, k]
-        _jz(A[st], nq, Zs, F, Al, Flo)
-        dh = h * td[st]
-        for k in range(nm):
-            Vf[st, k] = Ff[k] + dh * Ftf[k]
-        for j in range(st):
-            cij = tC[st, j] * ih
+        if st == 0:
             for k in range(nm):
-                Vf[st, k] += cij * Vf[j, k]
+                Zsf[k] = Zf[k]
+        else:
+            for j in range(st):
+                cf[j] = ta[st, j]
+            _comb(Zsf, Zf, 1.0, Vf[0], cf[0], Vf, cf, 1, st)
+        _jz(A[st], nq, Zs, F, Al, Flo)
+        for j in range(st):
+            cf[j] = tC[st, j] * ih
+        _comb(Vf[st], Ff, 1.0, Ftf, h * td[st], Vf, cf, 0, st)
         Vi = V[st]
         if has_p:
             for i in range(n):
                 Vi[i, pc] += G[st, i]
         _solve_inv(nq, d, Sinv, Kc, Vi, T1, T2, Wn)
     Znf = Znew.reshape(nm)
-    for k in range(nm):
-        Znf[k] = Zf[k]
-        Ff[k] = 0.0
     for j in range(ns):
-        bj = tb[j]
-        ej = te[j]
-        for k in range(nm):
-            Znf[k] += bj * Vf[j, k]
-            Ff[k] += ej * Vf[j, k]
+        cf[j] = tb[j]
+    _comb(Znf, Zf, 1.0, Vf[0], cf[0], Vf, cf, 1, ns)
+    for j in range(ns):
+        cf[j] = te[j]
+    _comb(Ff, Vf[0], cf[0], Vf[0], 0.0, Vf, cf, 1, ns)
     # step control on Phi only: the dY/dp column carries the round-off of the df/dp
     # difference quotient (~eps*|f|/dp, not smooth in t), which would force tiny steps
     return _err_norm_mat(F, Z, Znew, atol, rtol, n)
@@ -622,6 +670,8 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
     nq = 0
     S = np.empty((n, n))
     piv = np.empty(n, dtype=np.int64)
+    iw = np.zeros(sym_iwork_size(n), dtype=np.int64)
+    fw = np.zeros(sym_fwork_size(n))
     w = np.empty(n)
     mm = max(m, 1)
     nv = n if var else 1
@@ -743,13 +793,13 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
             jac_ok = True
         d = 1.0 / (h * gamma)
         nlu += 1
-        if not factor_shifted(J, nq, d, S, piv):
+        if not factor_shifted_sym(J, nq, d, S, piv, iw, fw):
             h *= 0.25
             rejected = True
             nrej += 1
             nsteps += 1
             continue
-        err = ros_stages(rhs, p, t, y, f0, ft, J, nq, d, S, piv, w, h, U, ytmp, fs, ynew,
+        err = ros_stages(rhs, p, t, y, f0, ft, J, nq, d, S, piv, iw, w, h, U, ytmp, fs, ynew,
                          atol, rtol, ta, tC, tc, td, tb, te)
         nfev += ns - 1
         nsteps += 1
@@ -757,7 +807,7 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
             dense_coeffs(U, tH, K)
         if var and err <= 1.0:
             A[0, :, :] = J
-            err_z = var_stages(rhs, jac, p, t, y, f0, ynew, J, nq, d, S, piv, W, h, U, K,
+            err_z = var_stages(rhs, jac, p, t, y, f0, ynew, J, nq, d, S, piv, iw, W, h, U, K,
                                ytmp, fs, rtol, Z, Znew, V, A, Zs, F, Ft, Jw, kparam, dp,
                                G, ga, gb, atol, fcount, ta, tC, tc, td, tb, te)
             if control_var:

@@ -264,9 +264,9 @@ def solve_shifted_mat(J, nq, d, S, piv, R, W):
 
 #: header slots of the integer workspace ``iw``
 (_H_VALID, _H_N, _H_NQ, _H_DENSE, _H_CUR, _H_FK, _H_FO, _H_K0, _H_K1, _H_L0, _H_L1, _H_UP,
- _H_NFALL, _H_NANA, _H_END) = range(15)
+ _H_NFALL, _H_NANA, _H_END, _H_G0, _H_G1, _H_P0, _H_P1) = range(19)
 #: elimination order q (m entries) from here
-_H_ORD = 16
+_H_ORD = 24
 #: threshold partial pivoting on the diagonal of the fill-reducing order
 PIV_TOL = 0.1
 #: largest accepted growth of U (entrywise 1-norm) before partial pivoting is redone
@@ -462,6 +462,42 @@ def _sym_analyse(J, nq, iw, fw):
                 c += 1
         pos += 2 * cnt
     iw[up + m] = pos
+    # formation of S on the closed pattern only: S[i, j] = -J[nq+i, nq+j] - J[nq+i, j]/d
+    # (j < nq: triples s, c, k) or -J[nq+i, nq+j] (pairs s, c); + d on the diagonal
+    Bo = np.zeros((m, m), dtype=np.bool_)
+    for i in range(m):
+        for j in range(m):
+            Bo[q[i], q[j]] = Bp[i, j]
+    cnt = 0
+    cnt2 = 0
+    for i in range(m):
+        for j in range(m):
+            if Bo[i, j]:
+                if j < nq:
+                    cnt += 1
+                else:
+                    cnt2 += 1
+    iw[_H_G0] = pos
+    c = pos
+    for i in range(m):
+        for j in range(nq):
+            if Bo[i, j]:
+                iu[c] = i * m + j
+                iu[c + cnt] = (nq + i) * n + nq + j
+                iu[c + 2 * cnt] = (nq + i) * n + j
+                c += 1
+    pos += 3 * cnt
+    iw[_H_G1] = pos
+    iw[_H_P0] = pos
+    c = pos
+    for i in range(m):
+        for j in range(nq, m):
+            if Bo[i, j]:
+                iu[c] = i * m + j
+                iu[c + cnt2] = (nq + i) * n + nq + j
+                c += 1
+    pos += 2 * cnt2
+    iw[_H_P1] = pos
     iw[_H_END] = pos
 
 
@@ -535,35 +571,43 @@ def _u_abs_sum(a, iw):
     return tot
 
 
-@njit(types.float64(MAT, types.int64, types.float64, MAT, VEC), cache=True, fastmath=FM)
-def _form_shifted(J, nq, d, S, fw):
-    """S = d I - J (nq = 0) or its Schur complement; sum |S_ij|, or -1 if J is outside
-    the stored pattern.
+@njit(types.float64(MAT, types.int64, types.float64, MAT, VEC, IVEC), cache=True,
+      fastmath=FM)
+def _form_scheduled(J, nq, d, S, fw, iw):
+    """S on the stored (closed) pattern only; sum |S_ij|, or -1 if J left the pattern.
 
-    The test sums |J_ij| over the entries outside the pattern (``fw`` = 1 there): exactly
-    0 iff they all are 0 (a NaN or inf makes it non-zero).
+    The entries of S outside the pattern are neither written nor ever read.
     """
     n = J.shape[0]
     m = n - nq
     inv_d = 1.0 / d if nq > 0 else 0.0
     F = J.reshape(n * n)[nq * n:]
+    Jf = J.reshape(n * n)
     s = 0.0
     for k in range(m * n):            # indexed from 0 (no wraparound test): vectorises
         s += abs(F[k]) * fw[k]
-    tot = 0.0
-    for i in range(m):
-        Ji = J[nq + i]
-        Jc = Ji[nq:]
-        Si = S[i]
-        for j in range(m):
-            Si[j] = -Jc[j]
-        Si[i] += d
-        for j in range(nq):
-            Si[j] -= Ji[j] * inv_d
-        for j in range(m):
-            tot += abs(Si[j])
     if s != 0.0:
         return -1.0
+    Sf = S.reshape(m * m)
+    iu = iw.view(np.uint32)
+    tot = 0.0
+    sx, cx, kx = _triples(iu, iw[_H_G0], iw[_H_G1])
+    for c in range(sx.size):
+        v = -Jf[cx[c]] - Jf[kx[c]] * inv_d
+        Sf[sx[c]] = v
+        tot += abs(v)
+    p0 = iw[_H_P0]
+    cnt = (iw[_H_P1] - p0) // 2
+    sx = iu[p0:p0 + cnt]
+    cx = iu[p0 + cnt:p0 + 2 * cnt]
+    for c in range(cnt):
+        v = -Jf[cx[c]]
+        Sf[sx[c]] = v
+        tot += abs(v)
+    for i in range(m):
+        v = Sf[i * m + i]
+        Sf[i * m + i] = v + d
+        tot += abs(v + d) - abs(v)
     return tot
 
 
@@ -585,11 +629,11 @@ def factor_shifted_sym(J, nq, d, S, piv, iw, fw):
         iw[_H_VALID] = 0
         _sym_analyse(J, nq, iw, fw)
     if iw[_H_DENSE] == 0:
-        ssum = _form_shifted(J, nq, d, S, fw)
+        ssum = _form_scheduled(J, nq, d, S, fw, iw)
         if ssum < 0.0:              # J left the stored pattern: analyse the union
             _sym_analyse(J, nq, iw, fw)
             if iw[_H_DENSE] == 0:
-                ssum = _form_shifted(J, nq, d, S, fw)
+                ssum = _form_scheduled(J, nq, d, S, fw, iw)
     if iw[_H_DENSE] == 0:
         st = _lu_scheduled(S, iw)
         if st == 0:

@@ -1,11 +1,37 @@
-"""Small dense LU with partial pivoting, compiled, allocation-free (for n up to ~100).
+"""Small LU factorisations, compiled and allocation-free, for the stiff integrators.
 
-Used by the Rosenbrock integrator for ``(I/(h*gamma) - J) x = b`` once per stage. For the
-56-state rotor a hand-written LU avoids the copy/transposition and workspace allocation of
-numba's LAPACK wrappers (``np.linalg.solve``), see ``bench/bench_integrator.py`` for the
-measured comparison.
+Dense (:func:`lu_factor`, :func:`lu_solve`, :func:`lu_solve_mat`): partial pivoting,
+hand-written so that the 56-state rotor avoids the copy/transposition and workspace
+allocation of numba's LAPACK wrappers (``np.linalg.solve``; see
+``bench/bench_integrator.py``).
 
-All functions work in place on C-contiguous float64 arrays; ``piv`` is int64 of length n.
+Shifted matrix E = d I - J (d = 1/(h*gamma)): when J has the first-order form of a
+mechanical system (rows 0..nq-1 are [0 I], :func:`second_order_split`), E x = r reduces to
+the (n-nq) x (n-nq) Schur complement S = d I - C - K/d (K = J[nq:, :nq], C = J[nq:, nq:]).
+Two interfaces, same results to rounding:
+
+* :func:`factor_shifted` / :func:`solve_shifted` / :func:`solve_shifted_mat`: dense LU of
+  S (or of E when nq = 0), no state between calls;
+* :func:`factor_shifted_sym` / :func:`solve_shifted_sym` / :func:`solve_shifted_mat_sym`
+  (+ :func:`lu_solve_mat_sym` for S itself): sparse, with workspaces ``(iw, fw)`` from
+  :func:`sym_workspace` kept by the caller for one system. A symbolic analysis of the
+  pattern of J (made once: minimum-degree order of S, its fill, flat operation lists) lets
+  every factorisation form S on its pattern, eliminate along the lists with threshold
+  partial pivoting (|pivot| >= 0.1 * column max, bounded growth of U; otherwise that call
+  is redone densely with partial pivoting) and the solves touch only the nonzeros of L
+  and U. Robust on any matrix: a nonzero of J outside the stored pattern (exact test,
+  NaN/inf included) triggers a re-analysis of the union pattern, and a pattern whose
+  elimination would cost more than a sixth of the dense LU stays dense.
+
+Measured on the paper rotor (omega_bar = 10, n = 56, nq = 28, 152 + 164 nonzeros in K and
+C, d = 1/(0.0027*0.2119); numba loops of 5000 calls, best of 30 rounds on the shared
+2-core machine): factor 3.55 -> 1.84 us (403 elimination operations instead of the dense
+~7,300 multiply-adds), solve 0.99 -> 0.71 us (K r1 dense, 198 nonzeros of L and U). The
+pivot test fails (dense fallback for that call) only for steps over ~3x the typical step
+size at rtol 1e-6.
+
+All functions work in place on C-contiguous float64 arrays; ``piv`` is int64 of length n
+(n - nq suffices for the shifted functions).
 """
 import numpy as np
 from numba import njit, types

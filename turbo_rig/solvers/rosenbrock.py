@@ -37,7 +37,13 @@ one rhs call per step. The Jacobian is evaluated once per step and reused after 
 rejection (same point); E is factored once per attempted step. When J has the
 first-order form of a mechanical system (rows 0..nq-1 equal [0 I], detected exactly at
 each Jacobian), E x = r is solved through the (n-nq) x (n-nq) Schur complement
-(:mod:`turbo_rig.solvers.linalg`): 8x fewer LU flops for the 56-state rotor.
+(:mod:`turbo_rig.solvers.linalg`): 8x fewer LU flops for the 56-state rotor. That LU is
+sparse (``factor_shifted_sym``: a symbolic analysis of the pattern of J made once per
+integration, minimum-degree order, threshold partial pivoting with a dense
+partial-pivoting fallback): on the paper rotor factor 3.6 -> 1.8 us and solve 1.0 ->
+0.7 us, i.e. ~13 -> ~7.5 us of linear algebra per Rodas5P step (1 factor + 8 solves).
+Measured, 50 revolutions at omega_bar = 10, rtol 1e-6, atol 1e-8 (11,916 steps, CPU
+time, best of 3 on the shared 2-core machine): 0.41 -> 0.37 s.
 
 Error control (exactly as scipy.integrate): a step is accepted when
 ``sqrt(mean((err_i / (atol_i + rtol * max(|y_old_i|, |y_new_i|)))**2)) <= 1``. Step sizes
@@ -67,10 +73,16 @@ carries the difference quotient's round-off (not smooth in t), which would drive
 controller to tiny steps; its homogeneous part is that of Phi (controlled) and its forcing
 varies on the time scales of f (controlled through y). Per accepted step this costs one
 Jacobian per distinct interior stage time plus 2 for dA/dt (J at the end point is the
-next step's J) and, with a parameter, 2 rhs per distinct stage time. The n x m stage
-solves use the explicit inverse of E (or of its Schur complement) and BLAS products,
-about 10x faster than substitution loops for n = 56 (E is shifted by 1/(h*gamma) and well
-conditioned; the y-step itself keeps the LU solves).
+next step's J) and, with a parameter, 2 rhs per distinct stage time. dA/dt Z is one
+product, (J(t+delta) - J(t-delta)) Z / (2 delta); the flat combinations of the n x m
+stage matrices are fused three terms per pass (they are memory-bound). The n x m stage
+solves use the explicit inverse of the Schur complement (computed from its sparse
+factors) and BLAS products, and A Z is a BLAS product of the lower rows: measured on the
+rotor, sparse row-axpy versions of both (5x fewer flops for A Z, 2x for the solve) are
+no faster with numba than the dense BLAS kernels (~3 vs ~13 multiply-adds per ns), so
+BLAS stays. Flow with monodromy over one period of the paper rotor at omega_bar = 10
+(CPU time, best of 3): rtol 1e-6 (624 steps) 0.19 -> 0.12-0.15 s, rtol 1e-8 (2,118
+steps) 0.50 -> 0.45 s; Phi unchanged to ~2e-13 relative.
 """
 import warnings
 

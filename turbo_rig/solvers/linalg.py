@@ -293,6 +293,8 @@ def solve_shifted_mat(J, nq, d, S, piv, R, W):
  _H_NFALL, _H_NANA, _H_END, _H_G0, _H_G1, _H_P0, _H_P1) = range(19)
 #: elimination order q (m entries) from here
 _H_ORD = 24
+#: a fresh workspace needs only iw[:SYM_HEADER] = 0 (fw may be uninitialised)
+SYM_HEADER = _H_ORD
 #: threshold partial pivoting on the diagonal of the fill-reducing order
 PIV_TOL = 0.1
 #: largest accepted growth of U (entrywise 1-norm) before partial pivoting is redone
@@ -312,7 +314,10 @@ def sym_fwork_size(n):
 
 
 def sym_workspace(n):
-    """Fresh workspaces ``(iw, fw)`` for :func:`factor_shifted_sym` (no analysis yet)."""
+    """Fresh workspaces ``(iw, fw)`` for :func:`factor_shifted_sym` (no analysis yet).
+
+    Compiled callers may allocate them with ``np.empty`` and zero ``iw[:SYM_HEADER]``.
+    """
     return (np.zeros(sym_iwork_size(n), dtype=np.int64),
             np.zeros(sym_fwork_size(n), dtype=np.float64))
 

@@ -90,8 +90,8 @@ import numpy as np
 from numba import njit, types
 from numba.core.errors import NumbaExperimentalFeatureWarning
 
-from .linalg import (IVEC, factor_shifted_sym, lu_solve_mat_sym, second_order_split,
-                     solve_shifted_sym, sym_fwork_size, sym_iwork_size)
+from .linalg import (IVEC, SYM_HEADER, factor_shifted_sym, lu_solve_mat_sym,
+                     second_order_split, solve_shifted_sym, sym_fwork_size, sym_iwork_size)
 from .signatures import EVENT_SIG, EVENT_TYPE, JAC_TYPE, MAT, RHS_TYPE, VEC
 
 # first-class function types are "experimental" in numba; they are the project's contract
@@ -682,8 +682,9 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
     nq = 0
     S = np.empty((n, n))
     piv = np.empty(n, dtype=np.int64)
-    iw = np.zeros(sym_iwork_size(n), dtype=np.int64)
-    fw = np.zeros(sym_fwork_size(n))
+    iw = np.empty(sym_iwork_size(n), dtype=np.int64)    # only the header must be 0
+    iw[:SYM_HEADER] = 0
+    fw = np.empty(sym_fwork_size(n))
     w = np.empty(n)
     mm = max(m, 1)
     nv = n if var else 1

@@ -543,6 +543,7 @@ def _triples(iu, p0, p1):
 def _lu_scheduled(a, iw):
     """LU of ``a`` in the stored order by the stored operation lists.
 
+    The diagonal entries of U are stored as their reciprocals (the solves multiply).
     Returns 1 (done), 0 (a zero pivot column: singular) or -1 (a pivot failed the
     threshold test; ``a`` is then partly eliminated).
     """
@@ -565,6 +566,7 @@ def _lu_scheduled(a, iw):
         if akk == 0.0:
             return 0
         inv = 1.0 / akk
+        af[qk * m + qk] = inv         # the solves multiply by the stored reciprocal
         for c in range(mult.size):
             af[mult[c]] *= inv
         p0 = iw[fo + k]
@@ -587,7 +589,7 @@ def _u_abs_sum(a, iw):
     tot = 0.0
     for k in range(m):
         qk = iw[_H_ORD + k]
-        tot += abs(af[qk * m + qk])
+        tot += 1.0 / abs(af[qk * m + qk])     # the diagonal holds 1 / u_kk
     p0 = iw[up]
     p1 = iw[up + m]
     # U lists per pivot are [t..][o..] blocks; sum over the offset blocks
@@ -690,7 +692,7 @@ def _lu_solve_sym(lu, iw, b):
     up = iw[_H_UP]
     for k in range(m - 1, -1, -1):
         qk = iw[_H_ORD + k]
-        bk = b[qk] / af[qk * m + qk]
+        bk = b[qk] * af[qk * m + qk]
         b[qk] = bk
         p0 = iw[up + k]
         cnt = (iw[up + k + 1] - p0) // 2
@@ -719,7 +721,7 @@ def _lu_solve_mat_sym(lu, iw, b):
     for k in range(m - 1, -1, -1):
         qk = iw[_H_ORD + k]
         bk = b[qk]
-        inv = 1.0 / af[qk * m + qk]
+        inv = af[qk * m + qk]
         for j in range(mc):
             bk[j] *= inv
         p0 = iw[up + k]

@@ -290,7 +290,7 @@ def solve_shifted_mat(J, nq, d, S, piv, R, W):
 
 #: header slots of the integer workspace ``iw``
 (_H_VALID, _H_N, _H_NQ, _H_DENSE, _H_CUR, _H_FK, _H_FO, _H_K0, _H_K1, _H_L0, _H_L1, _H_UP,
- _H_NFALL, _H_NANA, _H_END, _H_G0, _H_G1, _H_P0, _H_P1) = range(19)
+ _H_NFALL, _H_NANA, _H_END, _H_G0, _H_G1, _H_P0, _H_P1, _H_RUN, _H_SKIP) = range(21)
 #: elimination order q (m entries) from here
 _H_ORD = 24
 #: a fresh workspace needs only iw[:SYM_HEADER] = 0 (fw may be uninitialised)
@@ -299,6 +299,10 @@ SYM_HEADER = _H_ORD
 PIV_TOL = 0.1
 #: largest accepted growth of U (entrywise 1-norm) before partial pivoting is redone
 GROWTH_MAX = 16.0
+#: after FALL_RUN consecutive fallbacks (pivots of the stored order no longer acceptable,
+#: e.g. much longer steps) the next FALL_SKIP calls go dense directly, then it retries
+FALL_RUN = 2
+FALL_SKIP = 16
 
 
 @njit(types.int64(types.int64), cache=True)
@@ -661,6 +665,10 @@ def factor_shifted_sym(J, nq, d, S, piv, iw, fw):
     if not (iw[_H_VALID] == 1 and iw[_H_N] == n and iw[_H_NQ] == nq):
         iw[_H_VALID] = 0
         _sym_analyse(J, nq, iw, fw)
+    if iw[_H_SKIP] > 0:
+        iw[_H_SKIP] -= 1
+        iw[_H_CUR] = 0
+        return factor_shifted(J, nq, d, S, piv)
     if iw[_H_DENSE] == 0:
         ssum = _form_scheduled(J, nq, d, S, fw, iw)
         if ssum < 0.0:              # J left the stored pattern: analyse the union
@@ -674,8 +682,13 @@ def factor_shifted_sym(J, nq, d, S, piv, iw, fw):
             return False
         if st == 1 and not _u_abs_sum(S, iw) > GROWTH_MAX * ssum:
             iw[_H_CUR] = 1
+            iw[_H_RUN] = 0
             return True
         iw[_H_NFALL] += 1
+        iw[_H_RUN] += 1
+        if iw[_H_RUN] >= FALL_RUN:
+            iw[_H_RUN] = 0
+            iw[_H_SKIP] = FALL_SKIP
     iw[_H_CUR] = 0
     return factor_shifted(J, nq, d, S, piv)
 

@@ -98,9 +98,10 @@ def test_pivoting_required_falls_back():
         A[i, i + 1] = 1.0 + i
         A[i + 1, i] = -2.0 - i
     J = -A.copy()                             # E = d I + A with d tiny
-    iw = _check(J, 1e-9, nrep=2, rtol=1e-9)
+    iw = _check(J, 1e-9, nrep=5, rtol=1e-9)
     st = linalg.sym_stats(iw)
-    assert st['fallbacks'] >= 1 and not st['sparse_factors']
+    # two failed attempts, then the next calls go dense directly (still correct)
+    assert st['fallbacks'] == linalg.FALL_RUN and not st['sparse_factors']
     # a well-shifted matrix with the same pattern goes back to the sparse factors
     _check_same_ws(J, 100.0, iw)
 

@@ -25,10 +25,11 @@ Two interfaces, same results to rounding:
 
 Measured on the paper rotor (omega_bar = 10, n = 56, nq = 28, 152 + 164 nonzeros in K and
 C, d = 1/(0.0027*0.2119); numba loops of 5000 calls, best of 30 rounds on the shared
-2-core machine): factor 3.55 -> 1.84 us (403 elimination operations instead of the dense
-~7,300 multiply-adds), solve 0.99 -> 0.71 us (K r1 dense, 198 nonzeros of L and U). The
-pivot test fails (dense fallback for that call) only for steps over ~3x the typical step
-size at rtol 1e-6.
+2-core machine): factor ~3.6 -> ~1.9 us (403 elimination operations instead of the
+dense ~7,300 multiply-adds), solve ~1.05 -> ~0.7 us (K r1 dense, 198 nonzeros of L and U,
+1/u_kk stored). The pivot test fails (dense fallback for that call) only for steps over
+~3x the typical step at rtol 1e-6; after two failures in a row the next 16 calls go dense
+directly. Analysis + workspaces cost ~70 us once per integration.
 
 All functions work in place on C-contiguous float64 arrays; ``piv`` is int64 of length n
 (n - nq suffices for the shifted functions).

@@ -43,7 +43,7 @@ integration, minimum-degree order, threshold partial pivoting with a dense
 partial-pivoting fallback): on the paper rotor factor 3.6 -> 1.8 us and solve 1.0 ->
 0.7 us, i.e. ~13 -> ~7.5 us of linear algebra per Rodas5P step (1 factor + 8 solves).
 Measured, 50 revolutions at omega_bar = 10, rtol 1e-6, atol 1e-8 (11,916 steps, CPU
-time, best of 3 on the shared 2-core machine): 0.41 -> 0.37 s.
+time, best of 7 interleaved runs on the shared 2-core machine): 0.435 -> 0.389 s.
 
 Error control (exactly as scipy.integrate): a step is accepted when
 ``sqrt(mean((err_i / (atol_i + rtol * max(|y_old_i|, |y_new_i|)))**2)) <= 1``. Step sizes
@@ -81,8 +81,8 @@ factors) and BLAS products, and A Z is a BLAS product of the lower rows: measure
 rotor, sparse row-axpy versions of both (5x fewer flops for A Z, 2x for the solve) are
 no faster with numba than the dense BLAS kernels (~3 vs ~13 multiply-adds per ns), so
 BLAS stays. Flow with monodromy over one period of the paper rotor at omega_bar = 10
-(CPU time, best of 3): rtol 1e-6 (624 steps) 0.19 -> 0.12-0.15 s, rtol 1e-8 (2,118
-steps) 0.50 -> 0.45 s; Phi unchanged to ~2e-13 relative.
+(CPU time, best of 7 interleaved runs): rtol 1e-6 (624 steps) 0.160 -> 0.146 s, rtol
+1e-8 (2,118 steps) 0.557 -> 0.498 s; Phi unchanged to ~2e-13 relative.
 """
 import warnings
 

@@ -365,27 +365,21 @@ def dfdp(rhs, p, k, dp, t, y, fa, fb):
         fa[i] = (fa[i] - fb[i]) * inv
 
 
-@njit(types.void(MAT, types.int64, MAT, MAT, MAT, MAT), cache=True)
-def _jz(A, nq, Zs, out, Al, Flo):
+@njit(types.void(MAT, types.int64, MAT, MAT), cache=True)
+def _jz(A, nq, Zs, out):
     """out = A @ Zs with BLAS; when A has the second-order form (nq unit rows), only the
-    lower (n-nq) rows are multiplied (``Al``, ``Flo``: work arrays of those rows).
+    lower (n-nq) rows are multiplied (in place into out[nq:], no copies).
     """
-    n = A.shape[0]
     if nq == 0 or second_order_split(A) != nq:
         np.dot(A, Zs, out)
         return
-    m = n - nq
     mc = Zs.shape[1]
-    for i in range(m):
-        for j in range(n):
-            Al[i, j] = A[nq + i, j]
-    np.dot(Al, Zs, Flo)
     for i in range(nq):
+        oi = out[i]
+        zi = Zs[nq + i]
         for c in range(mc):
-            out[i, c] = Zs[nq + i, c]
-    for i in range(m):
-        for c in range(mc):
-            out[nq + i, c] = Flo[i, c]
+            oi[c] = zi[c]
+    np.dot(A[nq:], Zs, out[nq:])
 
 
 @njit(types.void(types.int64, types.float64, MAT, MAT, MAT, MAT, MAT, MAT), cache=True)
@@ -410,13 +404,10 @@ def _solve_inv(nq, d, Sinv, Kc, R, T1, T2, W):
     for i in range(m):
         for c in range(mc):
             T2[i, c] += R[nq + i, c]
-    np.dot(Sinv, T2, W)
+    np.dot(Sinv, T2, R[nq:])
     for j in range(nq):
         for c in range(mc):
-            R[j, c] = T1[j, c] + W[j, c] * inv_d
-    for i in range(m):
-        for c in range(mc):
-            R[nq + i, c] = W[i, c]
+            R[j, c] = T1[j, c] + R[nq + j, c] * inv_d
 
 
 @njit(types.void(VEC, VEC, types.float64, VEC, types.float64, MAT, VEC, types.int64,
@@ -494,7 +485,6 @@ def var_stages(rhs, jac, p, t, y, f0, ynew, J, nq, d, S, piv, iw, W, h, U, K, yt
     T2 = np.empty((ms, m))
     Wn = np.empty((n if nq == 0 else ms, m))
     Al = np.empty((ms, n))
-    Flo = np.empty((ms, m))
     Jm = np.empty((n, n))
     cf = np.empty(ns)
     gp = np.empty(n)
@@ -556,10 +546,7 @@ def var_stages(rhs, jac, p, t, y, f0, ynew, J, nq, d, S, piv, iw, W, h, U, K, yt
         for j in range(n):
             Jd[i, j] = (Jw[r0 + i, j] - Jm[r0 + i, j]) * inv2d
     if r0 > 0:
-        np.dot(Al, Z, Flo)
-        for i in range(mr):
-            for c in range(m):
-                Ft[r0 + i, c] = Flo[i, c]
+        np.dot(Al, Z, Ft[r0:])
     else:
         np.dot(Jw, Z, Ft)
     if has_p:
@@ -580,7 +567,7 @@ def var_stages(rhs, jac, p, t, y, f0, ynew, J, nq, d, S, piv, iw, W, h, U, K, yt
             for j in range(st):
                 cf[j] = ta[st, j]
             _comb(Zsf, Zf, 1.0, Vf[0], cf[0], Vf, cf, 1, st)
-        _jz(A[st], nq, Zs, F, Al, Flo)
+        _jz(A[st], nq, Zs, F)
         for j in range(st):
             cf[j] = tC[st, j] * ih
         _comb(Vf[st], Ff, 1.0, Ftf, h * td[st], Vf, cf, 0, st)

@@ -43,7 +43,8 @@ integration, minimum-degree order, threshold partial pivoting with a dense
 partial-pivoting fallback): on the paper rotor factor 3.6 -> 1.8 us and solve 1.0 ->
 0.7 us, i.e. ~13 -> ~7.5 us of linear algebra per Rodas5P step (1 factor + 8 solves).
 Measured, 50 revolutions at omega_bar = 10, rtol 1e-6, atol 1e-8 (11,916 steps, CPU
-time, best of 7 interleaved runs on the shared 2-core machine): 0.435 -> 0.389 s.
+time, best of 7 interleaved runs on the shared 2-core machine): 0.47 -> 0.42 s (x1.10-1.13
+over repeated measurements).
 
 Error control (exactly as scipy.integrate): a step is accepted when
 ``sqrt(mean((err_i / (atol_i + rtol * max(|y_old_i|, |y_new_i|)))**2)) <= 1``. Step sizes
@@ -81,8 +82,10 @@ factors) and BLAS products, and A Z is a BLAS product of the lower rows: measure
 rotor, sparse row-axpy versions of both (5x fewer flops for A Z, 2x for the solve) are
 no faster with numba than the dense BLAS kernels (~3 vs ~13 multiply-adds per ns), so
 BLAS stays. Flow with monodromy over one period of the paper rotor at omega_bar = 10
-(CPU time, best of 7 interleaved runs): rtol 1e-6 (624 steps) 0.160 -> 0.146 s, rtol
-1e-8 (2,118 steps) 0.557 -> 0.498 s; Phi unchanged to ~2e-13 relative.
+(CPU time, best of 7 interleaved runs): rtol 1e-6 (624 steps) 0.175 -> 0.153 s, rtol
+1e-8 (2,118 steps) 0.585 -> 0.513 s (x1.14); Phi unchanged to ~1e-13 relative. What is
+left per step is essentially the ~2 GEMM-equivalents of 28 x 56 x 57 per stage, the 7
+Jacobians and the stage combinations.
 """
 import warnings
 

@@ -197,8 +197,10 @@ def test_loose_transient_tolerance_reaches_the_same_attractor_cheaper(model):
 
 
 def test_bdf_method_same_steady_response_and_contact(model):
-    """solver method 'bdf': the same linear harmonic response (closed form) as the default
-    Rosenbrock path, the contact event reported the same way, and a bad name rejected."""
+    """Solver method 'bdf': the linear harmonic response (closed form) as with Rosenbrock.
+
+    Also the contact event reported the same way, and a bad method name rejected.
+    """
     wb = 3.0
     Y = linear_response(model, wb, SMALL)
     r = steady_state(model, wb, n_transient=60, n_keep=8, samples_per_rev=32, rtol=1e-8,

@@ -9,10 +9,10 @@ with the backward-difference array D; scipy 1.17 ``_ivp/bdf.py``), step by step:
   ``alpha = (1 - kappa) gamma``, error constants ``kappa gamma + 1/(k+1)``;
 * predictor ``sum D[:k+1]``; corrector by simplified Newton on
   ``(I - c J) dy = c f - psi - d``, ``c = h / alpha_k``; the Newton matrix is
-  ``c (I/c - J)``, factored by :func:`~turbo_rig.solvers.linalg.factor_shifted` with
+  ``c (I/c - J)``, factored by :func:`~turbo_rig.solvers.linalg.factor_shifted_sym` with
   shift ``1/c`` (28 x 28 Schur complement for the 56-state rotor, detected by
-  :func:`~turbo_rig.solvers.linalg.second_order_split`) and solved by
-  :func:`~turbo_rig.solvers.linalg.solve_shifted`;
+  :func:`~turbo_rig.solvers.linalg.second_order_split`, sparse LU along a stored
+  fill-reducing analysis) and solved by :func:`~turbo_rig.solvers.linalg.solve_shifted_sym`;
 * error ``error_const_k * d`` in scipy's RMS norm with ``scale = atol + rtol |y_new|``;
   rejection: ``h *= max(0.2, safety err**(-1/(k+1)))``; after k+1 equal steps the order
   k-1, k, k+1 with the largest step factor is taken (factor <= 10), D is rescaled by
@@ -89,7 +89,8 @@ import numpy as np
 from numba import njit, types
 from numba.core.errors import NumbaExperimentalFeatureWarning
 
-from .linalg import factor_shifted, second_order_split, solve_shifted
+from .linalg import (SYM_HEADER, factor_shifted_sym, second_order_split, solve_shifted_sym,
+                     sym_fwork_size, sym_iwork_size)
 from .rosenbrock import (EPS, I_HLAST, I_NACC, I_NFEV, I_NJEV, I_NLU, I_NOUT, I_NQ,
                          I_NREJ, I_NSTEPS, I_STATUS, I_TEND, I_TEVENT, MESSAGES, NINFO,
                          ST_EVENT, ST_HMIN, ST_MAXSTEPS, ST_NONFINITE, ST_OK, ST_SINGULAR,
@@ -301,6 +302,9 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
     J = np.empty((n, n))
     S = np.empty((n, n))
     piv = np.empty(n, dtype=np.int64)
+    iw = np.empty(sym_iwork_size(n), dtype=np.int64)    # sparse-LU analysis: header = 0
+    iw[:SYM_HEADER] = 0
+    fw = np.empty(sym_fwork_size(n))
     w = np.empty(n)
     nq = 0
     if hmax <= 0.0:
@@ -475,7 +479,7 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
                     if keep_rate <= 0.0 or rate_reset:
                         crate = CRATE0
                         rate_reset = False
-                    if not factor_shifted(J, nq, 1.0 / c, S, piv):
+                    if not factor_shifted_sym(J, nq, 1.0 / c, S, piv, iw, fw):
                         singular = True
                         break
                     lu_ok = True
@@ -497,7 +501,7 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
                     icl = 1.0 / c_lu
                     for i in range(n):
                         r[i] = (c * f[i] - psi[i] - dsum[i]) * icl
-                    solve_shifted(J, nq, icl, S, piv, r, w)
+                    solve_shifted_sym(J, nq, icl, S, piv, iw, r, w)
                     dy = _rms_scaled(r, scale)
                     rate = -1.0
                     if nls > 0.0:

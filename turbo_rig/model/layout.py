@@ -12,9 +12,9 @@ H_NB = 1            # bearings (all kinds)
 H_NQ = 2            # displacement coordinates: NR + 2 * rings
 H_NS = 3            # states
 H_RING_MODEL = 4    # 0 fixed ratio, 1 table, 2 dynamic
-H_O_AK = 5          # offsets of NR x NR blocks: S^-1 M^-1 K S t_s^2
-H_O_AC = 6          # S^-1 M^-1 C S t_s
-H_O_AG = 7          # S^-1 M^-1 G S (multiplied by omega_bar)
+H_O_AK = 5          # offsets of NR x NR blocks, stored TRANSPOSED (row j = column j):
+H_O_AC = 6          # AK = S^-1 M^-1 K S t_s^2, AC = S^-1 M^-1 C S t_s,
+H_O_AG = 7          # AG = S^-1 M^-1 G S (multiplied by omega_bar)
 H_O_GRAV = 8        # constant accelerations (gravity), NQ entries, scaled
 H_O_BEAR = 9
 H_BEAR_STRIDE = 10
@@ -35,7 +35,7 @@ H_LS = 24           # length scale L = C_i + C_o, m
 H_NRING = 25
 H_O_LIN = 26        # linear-bearing tables
 H_ECC_CLAMP = 27    # numerical floor of 1 - eps^2 inside the film force
-H_O_GROWS = 28      # rotor rows with gyroscopic terms: count, then the row indices
+H_O_GSP = 28        # nonzeros of AG: count, then (row, column, value) triples
 HEADER = 32
 
 MAXK = 64           # capacity of the speed and feed-pressure profile tables

@@ -26,7 +26,7 @@ from turbo_rig.solvers.signatures import EVENT_SIG, JAC_SIG, RHS_SIG
 FM = {'reassoc', 'contract', 'nsz', 'arcp'}
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline='always')
 def interp1(x, xs, ys, n):
     """Piecewise-linear interpolation of (xs, ys)[:n] at x, constant beyond the ends."""
     if n == 1 or x <= xs[0]:
@@ -45,7 +45,7 @@ def interp1(x, xs, ys, n):
     return ys[lo] + f * (ys[hi] - ys[lo])
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline='always')
 def speed_at(t, p):
     """Dimensionless shaft speed, its t_bar-derivative and shaft angle int_0^t omega_bar.
 
@@ -73,7 +73,7 @@ def speed_at(t, p):
     return ws[n - 1], 0.0, ang + ws[n - 1] * (t - ts[n - 1])
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline='always')
 def feed_at(t, p):
     """Oil-feed pressure (Pa) at t_bar from the piecewise-linear feed profile."""
     o = int(p[L.H_O_FEED])
@@ -81,7 +81,7 @@ def feed_at(t, p):
     return interp1(t, p[o:o + n], p[o + L.MAXK:o + L.MAXK + n], n)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline='always')
 def ring_speed_bar(w, y, p, b0, nq):
     """Dimensionless ring spin of the bearing block at offset b0 for shaft speed w."""
     model = int(p[L.H_RING_MODEL])
@@ -94,7 +94,7 @@ def ring_speed_bar(w, y, p, b0, nq):
     return w * p[L.H_RING_RATIO]
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline='always')
 def _clamp_e2(X, Y, floor):
     """Keep 1 - X^2 - Y^2 above a numerical floor (films past contact stay finite).
 
@@ -106,7 +106,7 @@ def _clamp_e2(X, Y, floor):
     return np.sqrt((1.0 - floor) / (X * X + Y * Y))
 
 
-@nb.njit(cache=True, fastmath=FM)
+@nb.njit(cache=True, inline='always', fastmath=FM)
 def _dot(a, b, lo, hi):
     """sum_{lo <= i < hi} a[i] b[i]."""
     s = 0.0
@@ -115,7 +115,7 @@ def _dot(a, b, lo, hi):
     return s
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline='always')
 def bearing_block(p, b0, nr, nq, y):
     """Kind, journal rows (rx, ry), force columns (colx, coly) of the bearing block at
     offset b0, and the journal's scaled position (xj, yj) and velocity (vxj, vyj) in y.
@@ -148,30 +148,26 @@ def _linear_coeffs(p, b0, omega):
 
 
 @nb.njit(cache=True, fastmath=FM)
-def _linear_rotor(AK, AC, AG, grows, w, y, nr, nq, out):
+def _linear_rotor(AKt, ACt, gsp, w, y, nr, nq, out):
     """out[nq + i] -= (AK q + (AC + w AG) v)_i for the rotor rows (q = y[:nr], v = y[nq:]).
 
-    Dense rows (for ~24 coordinates the fixed-length vectorised loop is about twice as fast
-    as visiting only each row's band of nonzeros); the gyroscopic term only on the rows
-    listed in ``grows`` (count, then row indices: the disks' tilt rows).
+    ``AKt``, ``ACt``, ``AGt`` are the transposed matrices: the products run as column
+    updates over contiguous rows of the transposes (vectorised, no horizontal sums; ~2.5x
+    faster than row dot products for 24 coordinates, and faster than visiting only the
+    band of nonzeros). The gyroscopic term from the nonzeros of AG in ``gsp`` (count, then
+    (row, column, value) triples: one per tilt coordinate with polar inertia).
     """
-    q = y[:nr]
-    v = y[nq:nq + nr]
     acc = out[nq:nq + nr]
-    for i in range(nr):
-        a = AK[i]
-        c = AC[i]
-        s = 0.0
-        for j in range(nr):
-            s += a[j] * q[j] + c[j] * v[j]
-        acc[i] -= s
-    for k in range(int(grows[0])):
-        i = int(grows[1 + k])
-        g = AG[i]
-        s = 0.0
-        for j in range(nr):
-            s += g[j] * v[j]
-        acc[i] -= w * s
+    for j in range(nr):
+        qj = y[j]
+        vj = y[nq + j]
+        a = AKt[j]
+        c = ACt[j]
+        for i in range(nr):
+            acc[i] -= a[i] * qj + c[i] * vj
+    for k in range(int(gsp[0])):
+        b = 1 + 3 * k
+        acc[int(gsp[b])] -= w * gsp[b + 2] * y[nq + int(gsp[b + 1])]
 
 
 @nb.njit(RHS_SIG, cache=True)
@@ -180,10 +176,10 @@ def rhs(t, y, p, out):
     nr = int(p[L.H_NR])
     nb_ = int(p[L.H_NB])
     nq = int(p[L.H_NQ])
-    AK = p[int(p[L.H_O_AK]):int(p[L.H_O_AK]) + nr * nr].reshape((nr, nr))
-    AC = p[int(p[L.H_O_AC]):int(p[L.H_O_AC]) + nr * nr].reshape((nr, nr))
-    AG = p[int(p[L.H_O_AG]):int(p[L.H_O_AG]) + nr * nr].reshape((nr, nr))
-    grows = p[int(p[L.H_O_GROWS]):int(p[L.H_O_GROWS]) + nr + 1]
+    AKt = p[int(p[L.H_O_AK]):int(p[L.H_O_AK]) + nr * nr].reshape((nr, nr))
+    ACt = p[int(p[L.H_O_AC]):int(p[L.H_O_AC]) + nr * nr].reshape((nr, nr))
+    og_ = int(p[L.H_O_GSP])
+    gsp = p[og_:og_ + 1 + 3 * int(p[og_])]
     og = int(p[L.H_O_GRAV])
     lf = p[L.H_LOAD]
     tsc = p[L.H_TS]
@@ -197,7 +193,7 @@ def rhs(t, y, p, out):
         out[i] = vq[i]
         acc[i] = lf * gq[i]
     # linear rotor
-    _linear_rotor(AK, AC, AG, grows, w, y, nr, nq, out)
+    _linear_rotor(AKt, ACt, gsp, w, y, nr, nq, out)
     # imbalance
     oi = int(p[L.H_O_IMB])
     ni = int(p[L.H_N_IMB])
@@ -273,7 +269,7 @@ def rhs(t, y, p, out):
             acc[i] += colx[i] * fx + coly[i] * fy
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline='always')
 def _journal_cols(rx, ry, kx, kv, nr, nq, cols, D):
     """Columns of the film inputs (X, Y, dX, dY) that depend on the journal: for each rotor
     coordinate j with rx[j] or ry[j] nonzero, column j (X, Y rows: kx * r) and column
@@ -301,7 +297,7 @@ def _journal_cols(rx, ry, kx, kv, nr, nq, cols, D):
     return nc
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline='always')
 def _add_col(cols, D, nc, j, m, v):
     """Append column j with the single sensitivity D[m] = v; returns the new count."""
     cols[nc] = j
@@ -311,7 +307,7 @@ def _add_col(cols, D, nc, j, m, v):
     return nc + 1
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline='always')
 def _add_film_jac(J, grad, scale, cols, D, nc, rows_r, colx, coly, nr, nq, ring_rows, racc,
                   sign_ring, R0, R1):
     """Add the Jacobian of one film force to J (sparse in the columns).
@@ -353,23 +349,21 @@ def _add_film_jac(J, grad, scale, cols, D, nc, rows_r, colx, coly, nr, nq, ring_
             Jy[cols[c]] += f * R1[c]
 
 
-@nb.njit(cache=True)
-def _linear_jac(AK, AC, AG, w, nr, nq, J):
+@nb.njit(cache=True, inline='always')
+def _linear_jac(AKt, ACt, AGt, w, nr, nq, J):
     """Rotor rows of the linear blocks: J[nq+i, :nr] = -AK, J[nq+i, nq:nq+nr] = -(AC + w AG)
-    (row views, so the copies vectorise).
+    from the transposed matrices ``AKt``, ``ACt``, ``AGt`` as stored in p.
     """
-    for i in range(nr):
-        a = AK[i]
-        c = AC[i]
-        g = AG[i]
-        jq = J[nq + i, :nr]
-        jv = J[nq + i, nq:nq + nr]
-        for j in range(nr):
-            jq[j] = -a[j]
-            jv[j] = -(c[j] + w * g[j])
+    for j in range(nr):
+        a = AKt[j]
+        c = ACt[j]
+        g = AGt[j]
+        for i in range(nr):
+            J[nq + i, j] = -a[i]
+            J[nq + i, nq + j] = -(c[i] + w * g[i])
 
 
-@nb.njit(JAC_SIG, cache=True)
+@nb.njit(JAC_SIG, cache=True, fastmath=FM)
 def jac(t, y, p, J):
     """Exact Jacobian d(rhs)/dy (linear blocks + forward-mode film derivatives).
 
@@ -394,13 +388,13 @@ def jac(t, y, p, J):
                 p[oag:oag + nr * nr].reshape((nr, nr)), w, nr, nq, J)
     ob = int(p[L.H_O_BEAR])
     sb = int(p[L.H_BEAR_STRIDE])
-    grad = np.empty((2, 5))
     mc = 2 * nr + 5
     cols = np.empty(mc, dtype=np.int64)
-    D = np.empty((5, mc))
-    wk = np.empty(2 * mc)
-    R0 = wk[:mc]
-    R1 = wk[mc:]
+    wk = np.empty(10 + 7 * mc)          # one allocation: grad (2 x 5), D (5 x mc), R0, R1
+    grad = wk[:10].reshape((2, 5))
+    D = wk[10:10 + 5 * mc].reshape((5, mc))
+    R0 = wk[10 + 5 * mc:10 + 6 * mc]
+    R1 = wk[10 + 6 * mc:]
     for k in range(nb_):
         b0 = ob + k * sb
         kind, rx, ry, colx, coly, xj, yj, vxj, vyj = bearing_block(p, b0, nr, nq, y)

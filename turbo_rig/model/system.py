@@ -223,8 +223,9 @@ class RotorModel:
                 lin_rows.append(len(b['linear']['kxx']))
         rs = cfg['ring_speed']
         ntab = len(rs['table_speed']) if rs['model'] == 'table' else 0
-        size = (L.HEADER + 3 * nr * nr + nr + 1 + nq + nbear * bstride + len(imbs) * istride
-                + 4 * L.MAXK + 2 * ntab + sum(9 * n for n in lin_rows) + 8)
+        gi, gj = np.nonzero(AG)
+        size = (L.HEADER + 3 * nr * nr + 1 + 3 * gi.size + nq + nbear * bstride
+                + len(imbs) * istride + 4 * L.MAXK + 2 * ntab + sum(9 * n for n in lin_rows) + 8)
         p = np.zeros(size)
         o = L.HEADER
 
@@ -238,11 +239,11 @@ class RotorModel:
 
         p[L.H_NR], p[L.H_NB], p[L.H_NQ], p[L.H_NS] = nr, nbear, nq, self.n_states
         p[L.H_RING_MODEL] = L.RING_MODELS[rs['model']]
-        p[L.H_O_AK] = put(AK)
-        p[L.H_O_AC] = put(AC)
-        p[L.H_O_AG] = put(AG)
-        grows = np.flatnonzero(np.any(AG != 0.0, axis=1))
-        p[L.H_O_GROWS] = put(np.concatenate([[grows.size], grows]))
+        p[L.H_O_AK] = put(AK.T)          # transposed: the rhs runs down the columns
+        p[L.H_O_AC] = put(AC.T)
+        p[L.H_O_AG] = put(AG.T)
+        p[L.H_O_GSP] = put(np.concatenate([[gi.size], np.column_stack(
+            [gi, gj, AG[gi, gj]]).ravel()]))
         p[L.H_O_GRAV] = put(grav)
         p[L.H_RING_RATIO] = self.ring_ratio
         p[L.H_LOAD] = 1.0

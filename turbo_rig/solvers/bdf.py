@@ -203,6 +203,114 @@ def _rms_scaled(x, scale):
     return r
 
 
+@njit(types.float64(types.float64, VEC, VEC), cache=True)
+def _rms_coef(a, x, scale):
+    """sqrt(mean((a x/scale)**2)); inf if not finite (one pass, no temporary)."""
+    n = x.size
+    s = 0.0
+    for i in range(n):
+        e = a * x[i] / scale[i]
+        s += e * e
+    r = np.sqrt(s / n)
+    if not np.isfinite(r):
+        return np.inf
+    return r
+
+
+@njit(types.float64(types.float64, VEC, VEC, VEC, types.float64, VEC), cache=True)
+def _error_norm(a, d, y, atol, rtol, scale):
+    """scale = atol + rtol |y| (stored) and the RMS norm of a d / scale, in one pass."""
+    n = d.size
+    s = 0.0
+    for i in range(n):
+        sc = atol[i] + rtol * abs(y[i])
+        scale[i] = sc
+        e = a * d[i] / sc
+        s += e * e
+    r = np.sqrt(s / n)
+    if not np.isfinite(r):
+        return np.inf
+    return r
+
+
+@njit(types.void(MAT, types.int64, VEC, types.float64, VEC, types.float64, VEC, VEC, VEC),
+      cache=True)
+def _predict(D, order, gam, alpha_k, atol, rtol, ypred, psi, scale):
+    """Predictor sum D[:order+1], psi = sum gam_k D[k] / alpha_k and its scale.
+
+    Row by row (contiguous, vectorised); the sums run over k in the same order as an
+    element-by-element loop, so the results are identical to it (no fast-math).
+    """
+    n = ypred.size
+    D0 = D[0]
+    D1 = D[1]
+    for i in range(n):
+        ypred[i] = D0[i] + D1[i]
+        psi[i] = D1[i]                  # gam[1] = 1
+    for k in range(2, order + 1):
+        Dk = D[k]
+        g = gam[k]
+        for i in range(n):
+            ypred[i] += Dk[i]
+            psi[i] += Dk[i] * g
+    for i in range(n):
+        psi[i] = psi[i] / alpha_k
+        scale[i] = atol[i] + rtol * abs(ypred[i])
+
+
+@njit(types.boolean(types.float64, types.float64, VEC, VEC, VEC, types.boolean, VEC),
+      cache=True)
+def _residual(c, icl, f, psi, dsum, first, r):
+    """r = (c f - psi - dsum) / c_lu (dsum = 0 if first); False if f is not finite.
+
+    The finiteness test counts f - f != 0 (true only for inf and NaN) in an integer sum:
+    one branch-free, vectorised pass together with the residual.
+    """
+    n = f.size
+    nbad = 0
+    if first:
+        for i in range(n):
+            fi = f[i]
+            nbad += (fi - fi) != 0.0
+            r[i] = (c * fi - psi[i]) * icl
+    else:
+        for i in range(n):
+            fi = f[i]
+            nbad += (fi - fi) != 0.0
+            r[i] = (c * fi - psi[i] - dsum[i]) * icl
+    return nbad == 0
+
+
+@njit(types.void(types.boolean, VEC, VEC, VEC, VEC), cache=True)
+def _newton_update(first, ypred, r, ynew, dsum):
+    """ynew += r, dsum += r; the first iterate starts from ynew = ypred, dsum = 0."""
+    n = r.size
+    if first:
+        for i in range(n):
+            ynew[i] = ypred[i] + r[i]
+            dsum[i] = r[i]
+    else:
+        for i in range(n):
+            ynew[i] += r[i]
+            dsum[i] += r[i]
+
+
+@njit(types.void(MAT, types.int64, VEC), cache=True)
+def _update_D(D, order, d):
+    """Differences of the new interpolating polynomial after an accepted step (scipy)."""
+    n = d.size
+    Da = D[order + 1]
+    Db = D[order + 2]
+    for i in range(n):
+        Db[i] = d[i] - Da[i]
+        Da[i] = d[i]
+    for k in range(order, -1, -1):
+        Dk = D[k]
+        Dk1 = D[k + 1]
+        for i in range(n):
+            Dk[i] += Dk1[i]
+
+
 @njit(types.float64(EVENT_TYPE, VEC, types.float64, types.float64, types.float64,
                     types.float64, types.int64, MAT, VEC, types.float64), cache=True)
 def locate_event(event, p, t_old, t_new, g0, g1, order, D, yev, ttol):
@@ -442,16 +550,7 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
                 status = ST_MAXSTEPS
                 break
             tnew = tout if clipped else t + h
-            for i in range(n):
-                s = 0.0
-                for k in range(order + 1):
-                    s += D[k, i]
-                ypred[i] = s
-                scale[i] = atol[i] + rtol * abs(s)
-                s = 0.0
-                for k in range(1, order + 1):
-                    s += D[k, i] * gam[k]
-                psi[i] = s / alpha[order]
+            _predict(D, order, gam, alpha[order], atol, rtol, ypred, psi, scale)
             c = h / alpha[order]
             converged = False
             singular = False
@@ -483,24 +582,16 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
                         singular = True
                         break
                     lu_ok = True
-                # simplified Newton (scipy's solve_bdf_system)
-                for i in range(n):
-                    ynew[i] = ypred[i]
-                    dsum[i] = 0.0
+                # simplified Newton (scipy's solve_bdf_system); the first iterate is ypred
                 dy_old = -1.0
+                icl = 1.0 / c_lu
                 for k in range(NEWTON_MAXITER):
                     n_iter = k + 1
-                    rhs(tnew, ynew, p, f)
+                    first = k == 0
+                    rhs(tnew, ypred if first else ynew, p, f)
                     nfev += 1
-                    fin = True
-                    for i in range(n):
-                        if not np.isfinite(f[i]):
-                            fin = False
-                    if not fin:
+                    if not _residual(c, icl, f, psi, dsum, first, r):
                         break
-                    icl = 1.0 / c_lu
-                    for i in range(n):
-                        r[i] = (c * f[i] - psi[i] - dsum[i]) * icl
                     solve_shifted_sym(J, nq, icl, S, piv, iw, r, w)
                     dy = _rms_scaled(r, scale)
                     rate = -1.0
@@ -511,9 +602,7 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
                             if rate >= 1.0:
                                 break
                             crate = max(0.3 * crate, rate)
-                        for i in range(n):
-                            ynew[i] += r[i]
-                            dsum[i] += r[i]
+                        _newton_update(first, ypred, r, ynew, dsum)
                         if dy * min(1.0, 1.5 * crate) * econst[order] <= nls:
                             converged = True
                             break
@@ -524,9 +613,7 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
                         if rate >= 1.0 or \
                                 rate ** (NEWTON_MAXITER - k) / (1.0 - rate) * dy > newton_tol:
                             break
-                    for i in range(n):
-                        ynew[i] += r[i]
-                        dsum[i] += r[i]
+                    _newton_update(first, ypred, r, ynew, dsum)
                     if dy == 0.0 or (rate >= 0.0 and rate / (1.0 - rate) * dy < newton_tol):
                         converged = True
                         break
@@ -563,10 +650,7 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
                 safety = safety_fix
             else:
                 safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + n_iter)
-            for i in range(n):
-                scale[i] = atol[i] + rtol * abs(ynew[i])
-                r[i] = econst[order] * dsum[i]
-            err = _rms_scaled(r, scale)
+            err = _error_norm(econst[order], dsum, ynew, atol, rtol, scale)
             if err > 1.0:
                 nrej += 1
                 factor = max(MIN_FACTOR, safety * err ** (-1.0 / (order + 1)))
@@ -588,15 +672,8 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
         n_equal += 1
         t_old = t
         t = tnew
-        for i in range(n):
-            y[i] = ynew[i]
-        # differences of the new interpolating polynomial
-        for i in range(n):
-            D[order + 2, i] = dsum[i] - D[order + 1, i]
-            D[order + 1, i] = dsum[i]
-        for k in range(order, -1, -1):
-            for i in range(n):
-                D[k, i] += D[k + 1, i]
+        y, ynew = ynew, y          # no copy: ynew is rewritten by the next Newton iteration
+        _update_D(D, order, dsum)
         if use_event:
             g_new = event(t, y, p)
             if g_new <= 0.0:
@@ -626,15 +703,11 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
         if n_equal >= order + 1:
             # order and step-size selection (scipy)
             if order > 1:
-                for i in range(n):
-                    r[i] = econst[order - 1] * D[order, i]
-                err_m = _rms_scaled(r, scale)
+                err_m = _rms_coef(econst[order - 1], D[order], scale)
             else:
                 err_m = np.inf
             if order < kmax:
-                for i in range(n):
-                    r[i] = econst[order + 1] * D[order + 2, i]
-                err_p = _rms_scaled(r, scale)
+                err_p = _rms_coef(econst[order + 1], D[order + 2], scale)
             else:
                 err_p = np.inf
             fm = err_m ** (-1.0 / order) if err_m > 0.0 else np.inf

@@ -22,8 +22,9 @@ turbo_rig_simulator:
     settle: 0.05                          # s at the initial speed before t = 0
     setpoint_sync: true
     wait_first_setpoint: 30.0             # s (wall) to wait for the sweep
-    rtol: 1.0e-6
-    atol: 1.0e-8
+    method: bdf                           # config | rodas5p | rodas4 | bdf (fastest here)
+    rtol: 1.0e-7                          # BDF at 1e-7 ~ Rodas5P at 1e-6 in strobe accuracy
+    atol: 1.0e-9
 
 turbo_rig_analyzer:
   ros__parameters:

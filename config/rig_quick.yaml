@@ -19,6 +19,9 @@ turbo_rig_simulator:
     orbit_every: 1
     settle: 0.05
     wait_first_setpoint: 30.0
+    method: bdf
+    rtol: 1.0e-7
+    atol: 1.0e-9
 
 turbo_rig_analyzer:
   ros__parameters:

@@ -29,3 +29,29 @@ def test_each_revolution_once_across_chunks(w0, w1, chunk):
     tk = np.array(times)
     assert np.allclose(w0 * tk + 0.5 * rate * tk * tk, 2 * np.pi * np.array(ks), atol=1e-7)
     assert np.all(np.diff(tk) > 0)
+
+
+def test_bdf_chunks_follow_the_rosenbrock_trajectory():
+    """Simulator core with method 'bdf': the Rosenbrock core's waveform on a speed ramp.
+
+    Chunk by chunk, with dense output between the BDF steps; a bad method names the field.
+    """
+    from turbo_rig.config.errors import ConfigError
+    from turbo_rig.ros.sim_core import SimCore
+    cores = [SimCore('config/paper_turbocharger.yaml', 20000.0, speed0=1500.0, rtol=rt,
+                     atol=rt * 1e-2, method=meth)
+             for meth, rt in (('rodas5p', 1e-9), ('bdf', 1e-8))]
+    for c in cores:
+        c.settle(0.02)
+    ys = [[], []]
+    for k in range(4):
+        for i, c in enumerate(cores):
+            r = c.step(c.t + 0.005, 1500.0 + 500.0 * (k + 1), 1e5)
+            assert r.status == 0
+            ys[i].append(r.journal['compressor'])
+    a, b = (np.concatenate(v) for v in ys)
+    assert a.shape == b.shape and a.shape[0] > 300
+    clearance = 1e-4                       # C_i + C_o, m
+    assert np.max(np.abs(a - b)) < 1e-4 * clearance
+    with pytest.raises(ConfigError, match='solver.method'):
+        SimCore('config/paper_turbocharger.yaml', 20000.0, speed0=1500.0, method='euler')

@@ -168,8 +168,10 @@ class SimCore:
         np.logical_or.at(is_rev_g, grp, kind == 2)
         t_out = t_all[keep]
         is_sample, is_rev = is_sample_g, is_rev_g
+        # BDF: dense output between steps (landing on every waveform sample would cut its
+        # steps short); the one-step Rosenbrock methods land on every output time
         tr = integrate(self.system, self.y, t_out / ts, self.rtol, self.atol,
-                       method=self.method)
+                       method=self.method, land=self.method != 'bdf')
         n = tr.t.size
         t = t_out[:n]
         tau = t - t0

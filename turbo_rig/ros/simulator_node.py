@@ -63,6 +63,9 @@ class SimulatorNode(Node):
         rtol = declare(self, 'rtol', 1e-6, 'integrator relative tolerance', 1e-12, 1e-2)
         atol = declare(self, 'atol', 1e-8, 'integrator absolute tolerance (scaled states)',
                        1e-16, 1e-2)
+        method = declare(self, 'method', 'config',
+                         'integrator: config (the model config solver.method), rodas5p, '
+                         'rodas4 or bdf', choices=('config', 'rodas5p', 'rodas4', 'bdf'))
         settle = declare(self, 'settle', 0.0,
                          'sim time (s) integrated at the initial speed before t = 0', 0.0, 10.0)
         self.sync = declare(self, 'setpoint_sync', True,
@@ -84,9 +87,11 @@ class SimulatorNode(Node):
         self.subs_timeout = declare(self, 'subscriber_timeout', 60.0,
                                     'wall seconds to wait for them', 0.0, 3600.0)
         self.core = SimCore(cfg, fs, speed0=speed0 or None,
-                            feed0=None if feed0 < 0 else feed0, rtol=rtol, atol=atol)
-        self.get_logger().info('simulator ready: %s, %d states, bearings %s'
-                               % (cfg, self.core.model.n_states, ', '.join(self.core.probes)))
+                            feed0=None if feed0 < 0 else feed0, rtol=rtol, atol=atol,
+                            method=None if method == 'config' else method)
+        self.get_logger().info('simulator ready: %s, %d states, bearings %s, %s rtol %g'
+                               % (cfg, self.core.model.n_states, ', '.join(self.core.probes),
+                                  self.core.method, rtol))
         self.settle = settle
         self.decim = max(1, int(round(fs / self.inspect_rate)))
         self._make_publishers()

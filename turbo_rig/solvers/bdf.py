@@ -103,6 +103,8 @@ __all__ = ['solve', 'run', 'MAX_ORDER', 'MESSAGES', 'NINFO', 'ST_OK', 'ST_EVENT'
            'ST_MAXSTEPS', 'ST_HMIN', 'ST_NONFINITE', 'ST_SINGULAR', 'no_event']
 
 MAX_ORDER = 5
+FM = {'reassoc', 'contract', 'nsz', 'arcp'}   # fast-math of _rms_fast (no nnan/ninf)
+FAST_MARGIN = 1e-10         # a fast norm decides a test only this far from the threshold
 NEWTON_MAXITER = 4
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
@@ -233,29 +235,75 @@ def _error_norm(a, d, y, atol, rtol, scale):
     return r
 
 
+@njit(types.float64(types.float64, VEC, VEC, VEC, types.float64), cache=True, fastmath=FM)
+def _rms_fast(a, x, y, atol, rtol):
+    """RMS norm of a x / (atol + rtol |y|), vectorised (fast-math: within 1e-14 of exact).
+
+    Only for tests clearly away from their threshold; inf if not finite.
+    """
+    n = x.size
+    s = 0.0
+    for i in range(n):
+        e = a * x[i] / (atol[i] + rtol * abs(y[i]))
+        s += e * e
+    r = np.sqrt(s / n)
+    if not np.isfinite(r):
+        return np.inf
+    return r
+
+
 @njit(types.void(MAT, types.int64, VEC, types.float64, VEC, types.float64, VEC, VEC, VEC),
       cache=True)
 def _predict(D, order, gam, alpha_k, atol, rtol, ypred, psi, scale):
     """Predictor sum D[:order+1], psi = sum gam_k D[k] / alpha_k and its scale.
 
-    Row by row (contiguous, vectorised); the sums run over k in the same order as an
-    element-by-element loop, so the results are identical to it (no fast-math).
+    One vectorised pass per order; the sums run over k in the same order as scipy's, so
+    the results are identical to an element-by-element loop (no fast-math).
     """
     n = ypred.size
     D0 = D[0]
-    D1 = D[1]
-    for i in range(n):
-        ypred[i] = D0[i] + D1[i]
-        psi[i] = D1[i]                  # gam[1] = 1
-    for k in range(2, order + 1):
-        Dk = D[k]
-        g = gam[k]
+    D1 = D[1]                               # gam[1] = 1
+    if order == 1:
         for i in range(n):
-            ypred[i] += Dk[i]
-            psi[i] += Dk[i] * g
+            yp = D0[i] + D1[i]
+            ypred[i] = yp
+            psi[i] = D1[i] / alpha_k
+            scale[i] = atol[i] + rtol * abs(yp)
+        return
+    D2 = D[2]
+    g2 = gam[2]
+    if order == 2:
+        for i in range(n):
+            yp = D0[i] + D1[i] + D2[i]
+            ypred[i] = yp
+            psi[i] = (D1[i] + D2[i] * g2) / alpha_k
+            scale[i] = atol[i] + rtol * abs(yp)
+        return
+    D3 = D[3]
+    g3 = gam[3]
+    if order == 3:
+        for i in range(n):
+            yp = D0[i] + D1[i] + D2[i] + D3[i]
+            ypred[i] = yp
+            psi[i] = (D1[i] + D2[i] * g2 + D3[i] * g3) / alpha_k
+            scale[i] = atol[i] + rtol * abs(yp)
+        return
+    D4 = D[4]
+    g4 = gam[4]
+    if order == 4:
+        for i in range(n):
+            yp = D0[i] + D1[i] + D2[i] + D3[i] + D4[i]
+            ypred[i] = yp
+            psi[i] = (D1[i] + D2[i] * g2 + D3[i] * g3 + D4[i] * g4) / alpha_k
+            scale[i] = atol[i] + rtol * abs(yp)
+        return
+    D5 = D[5]
+    g5 = gam[5]
     for i in range(n):
-        psi[i] = psi[i] / alpha_k
-        scale[i] = atol[i] + rtol * abs(ypred[i])
+        yp = D0[i] + D1[i] + D2[i] + D3[i] + D4[i] + D5[i]
+        ypred[i] = yp
+        psi[i] = (D1[i] + D2[i] * g2 + D3[i] * g3 + D4[i] * g4 + D5[i] * g5) / alpha_k
+        scale[i] = atol[i] + rtol * abs(yp)
 
 
 @njit(types.boolean(types.float64, types.float64, VEC, VEC, VEC, types.boolean, VEC),
@@ -504,6 +552,7 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
     refac = False
     c_lu = 1.0
     h_keep = 0.0           # step size before shortening to land on an output time
+    err = 0.0
 
     while iout < nout and status == ST_OK:
         if nsteps >= max_steps:
@@ -593,6 +642,13 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
                     if not _residual(c, icl, f, psi, dsum, first, r):
                         break
                     solve_shifted_sym(J, nq, icl, S, piv, iw, r, w)
+                    if nls > 0.0 and first and \
+                            _rms_fast(min(1.0, 1.5 * crate) * econst[order], r, ypred, atol,
+                                      rtol) <= nls * (1.0 - FAST_MARGIN):
+                        # converged at the first iterate, clearly: dy is not needed
+                        _newton_update(first, ypred, r, ynew, dsum)
+                        converged = True
+                        break
                     dy = _rms_scaled(r, scale)
                     rate = -1.0
                     if nls > 0.0:
@@ -650,22 +706,26 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
                 safety = safety_fix
             else:
                 safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + n_iter)
-            err = _error_norm(econst[order], dsum, ynew, atol, rtol, scale)
-            if err > 1.0:
-                nrej += 1
-                factor = max(MIN_FACTOR, safety * err ** (-1.0 / (order + 1)))
-                h *= factor
-                change_D(D, order, factor, R, Uw, RU, Dtmp)
-                n_equal = 0
-                clipped = False
-                h_keep = 0.0
-                # scipy keeps the LU here (the Newton iteration converged); with the
-                # LSODA-like options it is refactored if c changed by more than lu_tol
-                if nls > 0.0:
-                    refac = True
-            else:
+            if n_equal + 1 < order + 1 and \
+                    _rms_fast(econst[order], dsum, ynew, atol, rtol) <= 1.0 - FAST_MARGIN:
+                # clearly accepted and no order selection after it: err is not needed
                 accepted = True
                 break
+            err = _error_norm(econst[order], dsum, ynew, atol, rtol, scale)
+            if err <= 1.0:
+                accepted = True
+                break
+            nrej += 1
+            factor = max(MIN_FACTOR, safety * err ** (-1.0 / (order + 1)))
+            h *= factor
+            change_D(D, order, factor, R, Uw, RU, Dtmp)
+            n_equal = 0
+            clipped = False
+            h_keep = 0.0
+            # scipy keeps the LU here (the Newton iteration converged); with the
+            # LSODA-like options it is refactored if c changed by more than lu_tol
+            if nls > 0.0:
+                refac = True
         if not accepted:
             break
         nacc += 1

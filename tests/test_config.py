@@ -140,4 +140,6 @@ def test_solver_method_choices():
     cfg = copy.deepcopy(BASE)
     cfg['solver']['method'] = 'bdf'
     assert build_model(cfg).cfg['solver']['method'] == 'bdf'
-    assert build_model(copy.deepcopy(BASE)).cfg['solver']['method'] == 'rodas5p'
+    cfg = copy.deepcopy(BASE)
+    cfg['solver'].pop('method', None)
+    assert build_model(cfg).cfg['solver']['method'] == 'rodas5p'      # the default

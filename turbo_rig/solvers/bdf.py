@@ -82,6 +82,22 @@ less CPU than Rodas5P 2e-6, which is more accurate there (4e-7..4e-6); at omega_
 (BDF 1,200 steps/rev, error 6e-6; Rodas5P 2e-7) only 1.3x less.
 Restarting every revolution (chunked calls as in the rig simulator) costs ~3 % more
 steps (order 1 again); every quarter revolution ~10 %.
+
+Cost per step (rtol 1e-6, 351 steps/rev with the current rotor model; measured by
+doubling one part at a time in an interleaved run, machine at ~5.6 us per step): rhs and
+Schur solve ~2.3 us (1.05 Newton iterations), Jacobian and LU ~1.2 us (0.23 and 0.24
+per step), predictor, residual and norms ~0.5 us, D update and ``change_D`` ~0.3 us,
+:func:`~turbo_rig.solvers.linalg.second_order_split` of each new Jacobian ~0.2 us. The
+vector work is fused and vectorised without changing a single bit of the results: the
+predictor and psi in one pass per order (scipy's term order), the residual with a
+branch-free finiteness count, no copy of y; Newton and error tests that fast-math norms
+(:func:`_rms_fast`, within 1e-14 of the exact norm) show to hold by a margin of 1e-10 skip
+the exact norm, which decides every other case (its value is kept where it enters h or
+the order selection). Against the element-by-element version the steps, rhs, Jacobian
+and LU counts and all outputs are bitwise identical on the test systems and the rotor,
+at 5-15 % less CPU time (interleaved, rtol 1e-6: 5.7 -> 4.8 us per step best of 25,
+medians 4 % apart; rtol 2e-8: 5.8 -> 5.3 us, medians 9 %; real-time factor at 1e-6
+~1.0-1.2 depending on the machine's speed, at 2e-8 ~0.65-0.7).
 """
 import warnings
 

@@ -19,13 +19,14 @@ import os
 import time
 
 import numpy as np
-from numba import njit
+from numba import njit, types
 
 from turbo_rig.config import load_config
 from turbo_rig.model import build_model
 from turbo_rig.solvers import linalg
 from turbo_rig.solvers.integrate import flow, integrate
 from turbo_rig.solvers.reference import integrate_scipy
+from turbo_rig.solvers.signatures import JAC_TYPE, MAT, RHS_TYPE, VEC
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 CONFIG = os.path.join(HERE, '..', 'config', 'paper_turbocharger.yaml')
@@ -57,14 +58,17 @@ def _lu_lapack(J, d, reps):
     return r[0]
 
 
-@njit(cache=True)
+# explicit first-class function types: the model functions are called, not compiled in (a
+# plain dispatcher argument would be specialised into a cache entry that goes stale when
+# the model changes)
+@njit(types.float64(RHS_TYPE, types.float64, VEC, VEC, VEC, types.int64), cache=True)
 def _call_rhs(f, t, y, p, out, reps):
     for k in range(reps):
         f(t + 1e-9 * k, y, p, out)
     return out[0]
 
 
-@njit(cache=True)
+@njit(types.float64(JAC_TYPE, types.float64, VEC, VEC, MAT, types.int64), cache=True)
 def _call_jac(f, t, y, p, J, reps):
     for k in range(reps):
         f(t + 1e-9 * k, y, p, J)

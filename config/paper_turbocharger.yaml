@@ -82,10 +82,11 @@ contact:
   eccentricity_limit: 0.98    # a film reaching this eccentricity is reported as contact
 
 solver:
-  # Time responses (simulate, runup, bifurcation, studies, the rig) use the compiled BDF:
-  # at rtol 1e-7 its once-per-revolution samples are as accurate as Rodas5P's at 1e-6
-  # (~1e-5 over 50 revolutions at omega_bar 10) at 2-3x less CPU (bench/bench_integrator.py).
-  # Shooting, continuation and Floquet multipliers always use Rodas5P (monodromy).
+  # Time responses (simulate, runup, bifurcation, studies, the rig) use the compiled BDF. At
+  # rtol 1e-7 its once-per-revolution samples are within ~1.4e-5 (scaled, i.e. 1.4 nm) of a
+  # tight reference over 50 revolutions at omega_bar 10 (Rodas5P at 1e-6: 2.5e-6), at about
+  # a third of the CPU time (bench/bench_integrator.py). Shooting, continuation and Floquet
+  # multipliers always use Rodas5P (monodromy).
   method: bdf                 # rodas5p | rodas4 | bdf
   rtol: 1.0e-7                # on scaled states (lengths / (C_i + C_o))
   atol: 1.0e-9

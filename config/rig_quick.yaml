@@ -1,5 +1,5 @@
-# A short run-up for a first look (about a minute of wall time): omega_bar 1 -> 10 in 1 s,
-# lighter waveform rate. `turbo-rig rig config/rig_quick.yaml`
+# A short run-up for a first look: omega_bar 1 -> 10 in 1 s of simulated time (the main
+# job, config/rig.yaml, takes 3.3 s), lighter waveform rate. `turbo-rig rig config/rig_quick.yaml`
 /**:
   ros__parameters:
     config: paper_turbocharger.yaml

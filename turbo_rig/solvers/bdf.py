@@ -110,7 +110,7 @@ from .linalg import (SYM_HEADER, factor_shifted_sym, second_order_split, solve_s
 from .rosenbrock import (EPS, I_HLAST, I_NACC, I_NFEV, I_NJEV, I_NLU, I_NOUT, I_NQ,
                          I_NREJ, I_NSTEPS, I_STATUS, I_TEND, I_TEVENT, MESSAGES, NINFO,
                          ST_EVENT, ST_HMIN, ST_MAXSTEPS, ST_NONFINITE, ST_OK, ST_SINGULAR,
-                         no_event)
+                         initial_step, no_event)
 from .signatures import EVENT_TYPE, JAC_TYPE, MAT, RHS_TYPE, VEC
 
 warnings.filterwarnings('ignore', category=NumbaExperimentalFeatureWarning)
@@ -521,35 +521,11 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
         info[I_TEND] = t
         return
 
-    # initial step: scipy's select_initial_step with error order 1
+    # initial step: scipy's select_initial_step with error order 1 (err ~ h**2)
     h = h0
     if h <= 0.0:
-        d0 = 0.0
-        d1 = 0.0
-        for i in range(n):
-            scale[i] = atol[i] + rtol * abs(y[i])
-            d0 += (y[i] / scale[i]) ** 2
-            d1 += (f[i] / scale[i]) ** 2
-        d0 = np.sqrt(d0 / n)
-        d1 = np.sqrt(d1 / n)
-        if d0 < 1e-5 or d1 < 1e-5:
-            ha = 1e-6
-        else:
-            ha = 0.01 * d0 / d1
-        ha = min(ha, tend - t)
-        for i in range(n):
-            ytmp[i] = y[i] + ha * f[i]
-        rhs(t + ha, ytmp, p, r)
+        h = min(initial_step(rhs, p, t, y, f, atol, rtol, tend, 2.0, ytmp, r), tend - t)
         nfev += 1
-        d2 = 0.0
-        for i in range(n):
-            d2 += ((r[i] - f[i]) / scale[i]) ** 2
-        d2 = np.sqrt(d2 / n) / ha
-        if d1 <= 1e-15 and d2 <= 1e-15:
-            hb = max(1e-6, ha * 1e-3)
-        else:
-            hb = (0.01 / max(d1, d2)) ** 0.5
-        h = min(100.0 * ha, hb, tend - t)
     h = min(h, hmax)
 
     jac(t, y, p, J)

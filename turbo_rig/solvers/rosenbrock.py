@@ -629,6 +629,46 @@ def locate_event(event, p, t, h, g0, g1, y0, y1, K, yev, ttol):
     return t + b * h
 
 
+INIT_SIG = types.float64(RHS_TYPE, VEC, types.float64, VEC, VEC, VEC, types.float64,
+                         types.float64, types.float64, VEC, VEC)
+
+
+@njit(INIT_SIG, cache=True)
+def initial_step(rhs, p, t, y, f, atol, rtol, tend, err_exp, ytmp, fs):
+    """First step of scipy's ``select_initial_step`` for a local error ~ h**err_exp.
+
+    ``f`` = rhs(t, y); one rhs call (at t + h_a, into ``fs``; ``ytmp`` is work). The result
+    is not limited by hmax or by the end time (the callers are). Shared by Rodas and BDF.
+    """
+    n = y.size
+    d0 = 0.0
+    d1 = 0.0
+    for i in range(n):
+        sc = atol[i] + rtol * abs(y[i])
+        d0 += (y[i] / sc) ** 2
+        d1 += (f[i] / sc) ** 2
+    d0 = np.sqrt(d0 / n)
+    d1 = np.sqrt(d1 / n)
+    if d0 < 1e-5 or d1 < 1e-5:
+        ha = 1e-6
+    else:
+        ha = 0.01 * d0 / d1
+    ha = min(ha, tend - t)
+    for i in range(n):
+        ytmp[i] = y[i] + ha * f[i]
+    rhs(t + ha, ytmp, p, fs)
+    d2 = 0.0
+    for i in range(n):
+        sc = atol[i] + rtol * abs(y[i])
+        d2 += ((fs[i] - f[i]) / sc) ** 2
+    d2 = np.sqrt(d2 / n) / ha
+    if d1 <= 1e-15 and d2 <= 1e-15:
+        hb = max(1e-6, ha * 1e-3)
+    else:
+        hb = (0.01 / max(d1, d2)) ** (1.0 / err_exp)
+    return min(100.0 * ha, hb)
+
+
 CORE_SIG = types.void(RHS_TYPE, JAC_TYPE, EVENT_TYPE, VEC, VEC, VEC, types.float64, VEC,
                       types.float64, types.float64, types.int64, types.boolean,
                       types.boolean, types.float64, MAT, MAT, types.int64, types.float64,
@@ -732,33 +772,8 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
     # initial step (scipy's select_initial_step, err ~ h**err_exp)
     h = h0
     if h <= 0.0 and status == ST_OK and iout < nout:
-        d0 = 0.0
-        d1 = 0.0
-        for i in range(n):
-            sc = atol[i] + rtol * abs(y[i])
-            d0 += (y[i] / sc) ** 2
-            d1 += (f0[i] / sc) ** 2
-        d0 = np.sqrt(d0 / n)
-        d1 = np.sqrt(d1 / n)
-        if d0 < 1e-5 or d1 < 1e-5:
-            ha = 1e-6
-        else:
-            ha = 0.01 * d0 / d1
-        ha = min(ha, tend - t)
-        for i in range(n):
-            ytmp[i] = y[i] + ha * f0[i]
-        rhs(t + ha, ytmp, p, fs)
+        h = initial_step(rhs, p, t, y, f0, atol, rtol, tend, err_exp, ytmp, fs)
         nfev += 1
-        d2 = 0.0
-        for i in range(n):
-            sc = atol[i] + rtol * abs(y[i])
-            d2 += ((fs[i] - f0[i]) / sc) ** 2
-        d2 = np.sqrt(d2 / n) / ha
-        if d1 <= 1e-15 and d2 <= 1e-15:
-            hb = max(1e-6, ha * 1e-3)
-        else:
-            hb = (0.01 / max(d1, d2)) ** (1.0 / err_exp)
-        h = min(100.0 * ha, hb)
     h = min(h, hmax)
 
     err_old = 1e-4

@@ -110,7 +110,7 @@ from .linalg import (SYM_HEADER, factor_shifted_sym, second_order_split, solve_s
 from .rosenbrock import (EPS, I_HLAST, I_NACC, I_NFEV, I_NJEV, I_NLU, I_NOUT, I_NQ,
                          I_NREJ, I_NSTEPS, I_STATUS, I_TEND, I_TEVENT, MESSAGES, NINFO,
                          ST_EVENT, ST_HMIN, ST_MAXSTEPS, ST_NONFINITE, ST_OK, ST_SINGULAR,
-                         initial_step, no_event)
+                         initial_step, no_event, start_run)
 from .signatures import EVENT_TYPE, JAC_TYPE, MAT, RHS_TYPE, VEC
 
 warnings.filterwarnings('ignore', category=NumbaExperimentalFeatureWarning)
@@ -482,38 +482,16 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
     if hmax <= 0.0:
         hmax = np.inf
 
-    for i in range(NINFO):
-        info[i] = 0.0
     t = t_eval[0]
     tend = t_eval[nout - 1]
-    info[I_TEVENT] = np.nan
-    nfev = 0
     njev = 0
     nlu = 0
     nsteps = 0
     nacc = 0
     nrej = 0
-    status = ST_OK
-
-    iout = 0
-    while iout < nout and t_eval[iout] <= t:
-        for i in range(n):
-            yout[iout, i] = y[i]
-        iout += 1
-
-    rhs(t, y, p, f)
-    nfev += 1
-    for i in range(n):
-        if not (np.isfinite(y[i]) and np.isfinite(f[i])):
-            status = ST_NONFINITE
-    g_old = 1.0
-    if use_event and status == ST_OK:
-        g_old = event(t, y, p)
-        if g_old <= 0.0:
-            status = ST_EVENT
-            info[I_TEVENT] = t
-            for i in range(n):
-                y_event[i] = y[i]
+    iout, status, g_old = start_run(rhs, event, p, t_eval, y, f, yout, use_event, info,
+                                    y_event)
+    nfev = 1
     if iout >= nout or status != ST_OK:
         info[I_STATUS] = status
         info[I_NFEV] = nfev

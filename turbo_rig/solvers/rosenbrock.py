@@ -629,6 +629,45 @@ def locate_event(event, p, t, h, g0, g1, y0, y1, K, yev, ttol):
     return t + b * h
 
 
+START_SIG = types.Tuple((types.int64, types.int64, types.float64))(
+    RHS_TYPE, EVENT_TYPE, VEC, VEC, VEC, VEC, MAT, types.boolean, VEC, VEC)
+
+
+@njit(START_SIG, cache=True)
+def start_run(rhs, event, p, t_eval, y, f, yout, use_event, info, y_event):
+    """Prologue shared by the Rodas and BDF cores; returns (iout, status, g_old).
+
+    Zeroes ``info`` (event time NaN), copies y to the outputs at times <= t_eval[0], sets
+    f = rhs(t_eval[0], y) (one call), flags a non-finite start, and evaluates the event
+    there (stopping at once if it is already <= 0).
+    """
+    n = y.size
+    nout = t_eval.size
+    for i in range(NINFO):
+        info[i] = 0.0
+    t = t_eval[0]
+    info[I_TEVENT] = np.nan
+    status = ST_OK
+    iout = 0
+    while iout < nout and t_eval[iout] <= t:
+        for i in range(n):
+            yout[iout, i] = y[i]
+        iout += 1
+    rhs(t, y, p, f)
+    for i in range(n):
+        if not (np.isfinite(y[i]) and np.isfinite(f[i])):
+            status = ST_NONFINITE
+    g_old = 1.0
+    if use_event and status == ST_OK:
+        g_old = event(t, y, p)
+        if g_old <= 0.0:
+            status = ST_EVENT
+            info[I_TEVENT] = t
+            for i in range(n):
+                y_event[i] = y[i]
+    return iout, status, g_old
+
+
 INIT_SIG = types.float64(RHS_TYPE, VEC, types.float64, VEC, VEC, VEC, types.float64,
                          types.float64, types.float64, VEC, VEC)
 
@@ -733,41 +772,16 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
     if hmax <= 0.0:
         hmax = np.inf
 
-    for i in range(NINFO):
-        info[i] = 0.0
     t = t_eval[0]
     tend = t_eval[nout - 1]
-    info[I_TEVENT] = np.nan
-    nfev = 0
     njev = 0
     nlu = 0
     nsteps = 0
     nacc = 0
     nrej = 0
-    status = ST_OK
-
-    iout = 0
-    while iout < nout and t_eval[iout] <= t:
-        for i in range(n):
-            yout[iout, i] = y[i]
-        iout += 1
-
-    rhs(t, y, p, f0)
-    nfev += 1
-    ok = True
-    for i in range(n):
-        if not (np.isfinite(y[i]) and np.isfinite(f0[i])):
-            ok = False
-    if not ok:
-        status = ST_NONFINITE
-    g_old = 1.0
-    if use_event and status == ST_OK:
-        g_old = event(t, y, p)
-        if g_old <= 0.0:
-            status = ST_EVENT
-            info[I_TEVENT] = t
-            for i in range(n):
-                y_event[i] = y[i]
+    iout, status, g_old = start_run(rhs, event, p, t_eval, y, f0, yout, use_event, info,
+                                    y_event)
+    nfev = 1
 
     # initial step (scipy's select_initial_step, err ~ h**err_exp)
     h = h0

@@ -110,7 +110,8 @@ from .linalg import (SYM_HEADER, factor_shifted_sym, second_order_split, solve_s
 from .rosenbrock import (EPS, I_HLAST, I_NACC, I_NFEV, I_NJEV, I_NLU, I_NOUT, I_NQ,
                          I_NREJ, I_NSTEPS, I_STATUS, I_TEND, I_TEVENT, MESSAGES, NINFO,
                          ST_EVENT, ST_HMIN, ST_MAXSTEPS, ST_NONFINITE, ST_OK, ST_SINGULAR,
-                         initial_step, no_event, start_run)
+                         illinois_point, illinois_update, initial_step, no_event,
+                         start_run)
 from .signatures import EVENT_TYPE, JAC_TYPE, MAT, RHS_TYPE, VEC
 
 warnings.filterwarnings('ignore', category=NumbaExperimentalFeatureWarning)
@@ -392,23 +393,10 @@ def locate_event(event, p, t_old, t_new, g0, g1, order, D, yev, ttol):
     for _ in range(200):
         if (b - a) * h <= ttol:
             break
-        c = b - gb * (b - a) / (gb - ga)
-        if not (c > a and c < b):
-            c = 0.5 * (a + b)
+        c = illinois_point(a, b, ga, gb)
         dense_eval(t_old + c * h, t_new, h, order, D, yev)
-        gc = event(t_old + c * h, yev, p)
-        if gc > 0.0:
-            a = c
-            ga = gc
-            if side == -1:
-                gb *= 0.5
-            side = -1
-        else:
-            b = c
-            gb = gc
-            if side == 1:
-                ga *= 0.5
-            side = 1
+        a, b, ga, gb, side = illinois_update(a, b, ga, gb, side, c,
+                                             event(t_old + c * h, yev, p))
     tb = t_new if b == 1.0 else t_old + b * h
     dense_eval(tb, t_new, h, order, D, yev)
     return tb

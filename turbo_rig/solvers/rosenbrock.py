@@ -591,6 +591,35 @@ def var_stages(rhs, jac, p, t, y, f0, ynew, J, nq, d, S, piv, iw, W, h, U, K, yt
     return _err_norm_mat(F, Z, Znew, atol, rtol, n)
 
 
+@njit(cache=True)
+def illinois_point(a, b, ga, gb):
+    """Regula falsi point of the bracket [a, b] (g(a) > 0 >= g(b)); its midpoint if outside."""
+    c = b - gb * (b - a) / (gb - ga)
+    if not (c > a and c < b):
+        c = 0.5 * (a + b)
+    return c
+
+
+@njit(cache=True)
+def illinois_update(a, b, ga, gb, side, c, gc):
+    """New bracket (a, b, ga, gb, side) after g(c) = gc: the Illinois rule halves the value
+    kept at an end that stays twice in a row (modified regula falsi).
+    """
+    if gc > 0.0:
+        a = c
+        ga = gc
+        if side == -1:
+            gb *= 0.5
+        side = -1
+    else:
+        b = c
+        gb = gc
+        if side == 1:
+            ga *= 0.5
+        side = 1
+    return a, b, ga, gb, side
+
+
 @njit(types.float64(EVENT_TYPE, VEC, types.float64, types.float64, types.float64,
                     types.float64, VEC, VEC, MAT, VEC, types.float64), cache=True)
 def locate_event(event, p, t, h, g0, g1, y0, y1, K, yev, ttol):
@@ -608,23 +637,10 @@ def locate_event(event, p, t, h, g0, g1, y0, y1, K, yev, ttol):
     for _ in range(200):
         if (b - a) * h <= ttol:
             break
-        c = b - gb * (b - a) / (gb - ga)
-        if not (c > a and c < b):
-            c = 0.5 * (a + b)
+        c = illinois_point(a, b, ga, gb)
         dense_eval(c, y0, y1, K, yev)
-        gc = event(t + c * h, yev, p)
-        if gc > 0.0:
-            a = c
-            ga = gc
-            if side == -1:
-                gb *= 0.5
-            side = -1
-        else:
-            b = c
-            gb = gc
-            if side == 1:
-                ga *= 0.5
-            side = 1
+        a, b, ga, gb, side = illinois_update(a, b, ga, gb, side, c,
+                                             event(t + c * h, yev, p))
     dense_eval(b, y0, y1, K, yev)
     return t + b * h
 

@@ -402,6 +402,21 @@ def locate_event(event, p, t_old, t_new, g0, g1, order, D, yev, ttol):
     return tb
 
 
+@njit(types.Tuple((types.int64, MAT, VEC))(JAC_TYPE, types.float64, VEC, VEC, MAT,
+                                           types.boolean, types.int64, MAT, VEC), cache=True)
+def _new_jacobian(jac, t, y, p, J, structure, nq, S, w):
+    """J = jac(t, y); returns (nq, S, w): the second-order split of J (0 without
+    ``structure``) and the LU and work arrays, new ones sized for it when nq changed.
+    """
+    jac(t, y, p, J)
+    if structure:
+        nq_new = second_order_split(J)
+        if nq_new != nq:
+            m = J.shape[0] - nq_new
+            return nq_new, np.empty((m, m)), np.empty(m)
+    return nq, S, w
+
+
 CORE_SIG = types.void(RHS_TYPE, JAC_TYPE, EVENT_TYPE, VEC, VEC, VEC, types.float64, VEC,
                       types.float64, types.float64, types.int64, types.boolean,
                       types.boolean, types.float64, types.int64, MAT, VEC, VEC,
@@ -494,13 +509,8 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
         nfev += 1
     h = min(h, hmax)
 
-    jac(t, y, p, J)
+    nq, S, w = _new_jacobian(jac, t, y, p, J, structure, nq, S, w)
     njev += 1
-    if structure:
-        nq = second_order_split(J)
-        if nq > 0:
-            S = np.empty((n - nq, n - nq))
-            w = np.empty(n - nq)
     for i in range(n):
         D[0, i] = y[i]
         D[1, i] = f[i] * h
@@ -567,15 +577,9 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
                         ((need_lu and jac_lu) or nacc - jac_nacc >= msbp):
                     # LSODA-like: a fresh Jacobian with every factorisation, and at
                     # least every msbp steps
-                    jac(tnew, ypred, p, J)
+                    nq, S, w = _new_jacobian(jac, tnew, ypred, p, J, structure, nq, S, w)
                     njev += 1
                     jac_nacc = nacc
-                    if structure:
-                        nq_new = second_order_split(J)
-                        if nq_new != nq:
-                            nq = nq_new
-                            S = np.empty((n - nq, n - nq))
-                            w = np.empty(n - nq)
                     current_jac = True
                     need_lu = True
                 if need_lu:
@@ -635,14 +639,8 @@ def solve(rhs, jac, event, p_in, y0, t_eval, rtol, atol, h0, hmax, max_steps, us
                 if not converged:
                     if current_jac:
                         break
-                    jac(tnew, ypred, p, J)
+                    nq, S, w = _new_jacobian(jac, tnew, ypred, p, J, structure, nq, S, w)
                     njev += 1
-                    if structure:
-                        nq_new = second_order_split(J)
-                        if nq_new != nq:
-                            nq = nq_new
-                            S = np.empty((n - nq, n - nq))
-                            w = np.empty(n - nq)
                     lu_ok = False
                     current_jac = True
                     jac_nacc = nacc

@@ -23,25 +23,9 @@ sys.path.insert(0, os.path.dirname(HERE))
 
 from turbo_rig.ros import topics  # noqa: E402
 from turbo_rig.ros.bag import read_bag  # noqa: E402
-from turbo_rig.ros.rig import NODES, run_rig  # noqa: E402
+from turbo_rig.ros.rig import NODES, node_pids, run_rig  # noqa: E402
 
 CLK = os.sysconf('SC_CLK_TCK')
-
-
-def node_pids(key):
-    out = {}
-    for pid in os.listdir('/proc'):
-        if not pid.isdigit():
-            continue
-        try:
-            cmd = open('/proc/%s/cmdline' % pid, 'rb').read().decode().split('\0')
-        except OSError:
-            continue
-        if key in cmd:
-            for n in NODES:
-                if 'turbo_rig.ros.%s_node' % n in cmd:
-                    out[n] = int(pid)
-    return out
 
 
 def cpu_seconds(pid):

@@ -125,17 +125,8 @@ def wait_running(out, timeout=180.0):
 
 def node_pid(out, node):
     """PID of the rig's ``node`` process (its command line holds the run's params file)."""
-    key = str(out / 'params.yaml')
-    for pid in os.listdir('/proc'):
-        if not pid.isdigit():
-            continue
-        try:
-            cmd = open('/proc/%s/cmdline' % pid, 'rb').read().decode().split('\0')
-        except OSError:
-            continue
-        if 'turbo_rig.ros.%s_node' % node in cmd and key in cmd:
-            return int(pid)
-    return None
+    from turbo_rig.ros.rig import node_pids
+    return node_pids(str(out / 'params.yaml')).get(node)
 
 
 def finish(proc, timeout=60.0):

@@ -88,6 +88,25 @@ class Proc:
         return None, 'unkillable'
 
 
+def node_pids(key):
+    """{node: pid} of the running rig node processes whose command line holds ``key``
+    (e.g. the run's params file), found in /proc (Linux); used by tests and benchmarks.
+    """
+    out = {}
+    for pid in os.listdir('/proc'):
+        if not pid.isdigit():
+            continue
+        try:
+            cmd = open('/proc/%s/cmdline' % pid, 'rb').read().decode().split('\0')
+        except OSError:
+            continue
+        if key in cmd:
+            for n in NODES:
+                if 'turbo_rig.ros.%s_node' % n in cmd:
+                    out[n] = int(pid)
+    return out
+
+
 def read_rig_file(path):
     """(params dict of the ROS parameter file, model config path, profile path)."""
     from turbo_rig.ros.common import repo_config_dir, resolve_config

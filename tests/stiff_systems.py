@@ -5,6 +5,7 @@ functions with the explicit signatures of :mod:`turbo_rig.solvers.signatures`.
 """
 import numpy as np
 from numba import njit
+from scipy.optimize import brentq
 
 from turbo_rig.solvers.base import System
 from turbo_rig.solvers.signatures import EVENT_SIG, JAC_SIG, RHS_SIG
@@ -133,6 +134,30 @@ def fall_event(t, y, p):
 def fall_system(g=9.81, c=0.0, ground=0.0):
     return System(fall_rhs, fall_jac, np.array([g, c, ground]), 2, event=fall_event,
                   param_index={'g': 0, 'c': 1})
+
+
+def fall_hit(g, x0, c):
+    """Closed-form time and speed at which the body dropped from x0 > 0 reaches x = 0."""
+    if c == 0.0:
+        t_hit = np.sqrt(2 * x0 / g)
+        return t_hit, -g * t_hit
+    x = lambda tt: x0 - g / c * tt + g / c ** 2 * (1 - np.exp(-c * tt))  # noqa: E731
+    t_hit = brentq(x, 0.1, 10.0, xtol=1e-15)
+    return t_hit, -g / c * (1 - np.exp(-c * t_hit))
+
+
+def random_second_order_jacobian(nq, extra):
+    """(rng, n, J): a random n x n Jacobian (scale 50) with the first-order form of a
+    mechanical system (rows 0..nq-1 = [0 I]) when nq > 0, dense with n = 20 otherwise;
+    the generator is seeded with nq + extra and returned for further draws.
+    """
+    rng = np.random.default_rng(nq + extra)
+    n = 2 * nq + extra if nq else 20
+    J = rng.standard_normal((n, n)) * 50
+    if nq:
+        J[:nq, :] = 0.0
+        J[:nq, nq:2 * nq] = np.eye(nq)
+    return rng, n, J
 
 
 # --- damped Mathieu equation x'' + 2 z x' + (a - 2 q cos 2t) x = 0; p = [a, q, z] ----------

@@ -11,7 +11,6 @@ import sys
 import numpy as np
 import pytest
 from scipy.linalg import expm
-from scipy.optimize import brentq
 
 from turbo_rig.solvers import linalg
 from turbo_rig.solvers import rosenbrock as rb
@@ -158,13 +157,7 @@ def test_dense_output_mode():
 def test_event_falling_body(c):
     g, x0 = 9.81, 10.0
     s = ss.fall_system(g=g, c=c)
-    if c == 0.0:
-        t_hit = np.sqrt(2 * x0 / g)
-        v_hit = -g * t_hit
-    else:
-        x = lambda tt: x0 - g / c * tt + g / c ** 2 * (1 - np.exp(-c * tt))  # noqa: E731
-        t_hit = brentq(x, 0.1, 10.0, xtol=1e-15)
-        v_hit = -g / c * (1 - np.exp(-c * t_hit))
+    t_hit, v_hit = ss.fall_hit(g, x0, c)
     t = np.linspace(0.0, 5.0, 51)
     tr = integrate(s, np.array([x0, 0.0]), t, rtol=1e-10, atol=1e-12)
     assert tr.status == 1 and tr.success
@@ -211,12 +204,7 @@ def test_invalid_arguments():
 @pytest.mark.parametrize('nq,extra', [(0, 0), (14, 0), (12, 3)])
 def test_shifted_solves_match_lapack(nq, extra):
     """E = d I - J solved through the second-order Schur path equals numpy's solve."""
-    rng = np.random.default_rng(nq + extra)
-    n = 2 * nq + extra if nq else 20
-    J = rng.standard_normal((n, n)) * 50
-    if nq:
-        J[:nq, :] = 0.0
-        J[:nq, nq:2 * nq] = np.eye(nq)
+    rng, n, J = ss.random_second_order_jacobian(nq, extra)
     assert linalg.second_order_split(J) == nq
     d = 37.0
     E = d * np.eye(n) - J

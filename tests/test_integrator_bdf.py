@@ -16,7 +16,6 @@ import numpy as np
 import pytest
 import scipy.integrate as si
 from scipy.linalg import expm
-from scipy.optimize import brentq
 
 from turbo_rig.config import load_config
 from turbo_rig.model import build_model
@@ -137,13 +136,7 @@ def test_dense_output_from_the_bdf_polynomial():
 def test_event_falling_body(c):
     g, x0 = 9.81, 10.0
     s = ss.fall_system(g=g, c=c)
-    if c == 0.0:
-        t_hit = np.sqrt(2 * x0 / g)
-        v_hit = -g * t_hit
-    else:
-        x = lambda tt: x0 - g / c * tt + g / c ** 2 * (1 - np.exp(-c * tt))  # noqa: E731
-        t_hit = brentq(x, 0.1, 10.0, xtol=1e-15)
-        v_hit = -g / c * (1 - np.exp(-c * t_hit))
+    t_hit, v_hit = ss.fall_hit(g, x0, c)
     t = np.linspace(0.0, 5.0, 51)
     for land in (True, False):
         tr = integrate(s, np.array([x0, 0.0]), t, rtol=1e-10, atol=1e-12, method='bdf',

@@ -1,8 +1,14 @@
 """Sparse scheduled LU of the shifted matrix (linalg.factor_shifted_sym and its solves)."""
+import os
+import sys
+
 import numpy as np
 import pytest
 
 from turbo_rig.solvers import linalg
+
+sys.path.insert(0, os.path.dirname(__file__))
+import stiff_systems as ss  # noqa: E402
 
 
 def _second_order(K, C):
@@ -55,12 +61,7 @@ def _check(J, d, nrep=1, rhs_cols=5, rtol=1e-11):
 @pytest.mark.parametrize('nq,extra', [(0, 0), (14, 0), (12, 3)])
 def test_random_dense(nq, extra):
     """Dense random J (first-order and second-order form): equal to numpy's solve."""
-    rng = np.random.default_rng(nq + extra)
-    n = 2 * nq + extra if nq else 20
-    J = rng.standard_normal((n, n)) * 50
-    if nq:
-        J[:nq, :] = 0.0
-        J[:nq, nq:2 * nq] = np.eye(nq)
+    J = ss.random_second_order_jacobian(nq, extra)[2]
     iw = _check(J, 37.0, nrep=3)
     st = linalg.sym_stats(iw)
     assert st['dense']                       # dense pattern: dense fallback path

@@ -37,7 +37,8 @@ def main(argv=None):
     ap.add_argument('--atol', type=float, default=None)
     ap.add_argument('--baseline-speeds', type=float, nargs='+', default=[1.0, 5.5, 10.0])
     ap.add_argument('--baseline-revs', type=int, default=3)
-    ap.add_argument('--method', default=None, choices=('rodas5p', 'rodas4', 'bdf'),
+    from turbo_rig.config.schema import SOLVER_METHODS
+    ap.add_argument('--method', default=None, choices=SOLVER_METHODS,
                     help='integrator (default: the config solver.method)')
     ap.add_argument('--out', default=None, help='NPZ of the sweep (optional)')
     a = ap.parse_args(argv)

@@ -24,6 +24,7 @@ from turbo_rig.analysis.motion import MotionType, classify_motion
 from turbo_rig.analysis.onsets import SpeedFeatures, features_from_orbits
 from turbo_rig.analysis.poincare import detect_period
 from turbo_rig.config.errors import ConfigError
+from turbo_rig.config.schema import SOLVER_METHODS
 from turbo_rig.solvers.integrate import integrate
 
 #: allowed ranges of the named parameters in ``params`` (param_index names)
@@ -208,16 +209,13 @@ def tolerances(model, rtol=None, atol=None):
     return float(rtol), float(atol)
 
 
-METHODS = ('rodas5p', 'rodas4', 'bdf')
-
-
 def solver_method(model, method=None):
     """Integration method: ``method`` or the config's ``solver.method`` (default rodas5p)."""
     s = model.cfg.get('solver', {}) or {}
     method = s.get('method', 'rodas5p') if method is None else method
-    if method not in METHODS:
+    if method not in SOLVER_METHODS:
         raise ConfigError('solver.method', 'unknown method %r' % (method,),
-                          ' | '.join(METHODS))
+                          ' | '.join(SOLVER_METHODS))
     return method
 
 

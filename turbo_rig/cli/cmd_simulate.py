@@ -9,6 +9,7 @@ import os
 import numpy as np
 
 from turbo_rig.cli.common import dump_json, ensure_dir
+from turbo_rig.config.schema import SOLVER_METHODS
 
 
 # ------------------------------------------------------------------ shared option helpers
@@ -25,7 +26,7 @@ def add_model_options(p):
                    'default config solver.rtol)')
     p.add_argument('--atol', type=float, default=None, help='absolute tolerance on scaled '
                    'states (0..1; default config solver.atol)')
-    p.add_argument('--method', default=None, choices=('rodas5p', 'rodas4', 'bdf'),
+    p.add_argument('--method', default=None, choices=SOLVER_METHODS,
                    help='integrator (default config solver.method, rodas5p)')
     p.add_argument('--probe', default=None, help='bearing to show (default '
                    'compressor_bearing)')

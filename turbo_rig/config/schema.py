@@ -182,6 +182,8 @@ def validate(schema, data, path=''):
 # The rotor-bearing config schema (SI units throughout)
 # --------------------------------------------------------------------------------------
 POS = dict(lo=0.0, lo_open=True)
+#: integrators of the time responses (``solver.method``; the CLI and the rig offer the same)
+SOLVER_METHODS = ('rodas5p', 'rodas4', 'bdf')
 
 FILM = Obj({
     'clearance': Num(unit='m', **POS),
@@ -275,7 +277,7 @@ SCHEMA = Obj({
     'solver': Obj({
         'rtol': Num(lo=1e-13, hi=1e-1, default=1e-6, unit='(relative, scaled states)'),
         'atol': Num(lo=1e-15, hi=1.0, default=1e-8, unit='(absolute, scaled states)'),
-        'method': Str(choices=('rodas5p', 'rodas4', 'bdf'), default='rodas5p'),
+        'method': Str(choices=SOLVER_METHODS, default='rodas5p'),
     }, default={}),
     'scales': Obj({
         'length': Num(unit='m', default=None, **POS),

@@ -23,6 +23,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import FluidPressure, JointState
 from std_msgs.msg import Bool, Float64, Float64MultiArray
 
+from turbo_rig.config.schema import SOLVER_METHODS
 from turbo_rig.ros import topics
 from turbo_rig.ros.common import declare, resolve_config, run
 
@@ -65,7 +66,7 @@ class SimulatorNode(Node):
                        1e-16, 1e-2)
         method = declare(self, 'method', 'config',
                          'integrator: config (the model config solver.method), rodas5p, '
-                         'rodas4 or bdf', choices=('config', 'rodas5p', 'rodas4', 'bdf'))
+                         'rodas4 or bdf', choices=('config',) + SOLVER_METHODS)
         settle = declare(self, 'settle', 0.0,
                          'sim time (s) integrated at the initial speed before t = 0', 0.0, 10.0)
         self.sync = declare(self, 'setpoint_sync', True,

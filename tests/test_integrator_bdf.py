@@ -127,7 +127,7 @@ def test_dense_output_from_the_bdf_polynomial():
     assert a.status == 0 and np.array_equal(a.t, t)
     assert np.max(np.abs(a.y - ref.y)) < 1e-6
     assert a.naccept < 1500        # fewer steps than output times
-    assert np.array_equal(a.y[-1], a.y[-1])        # end point reached by a step
+    assert a.extra['t_end'] == t[-1]               # end point reached by a step
     landed = integrate(s, y0, t, rtol=1e-9, atol=1e-11, method='bdf')
     assert landed.naccept > a.naccept
 

@@ -42,6 +42,7 @@ turbo_rig_analyzer:
     onset_skip_windows: 3                 # start-up transient: first windows ignored
     onset_merge_within: 80.0              # rad/s: closer intervals of a film are one
     contact_eccentricity: 0.98
+    wait_nodes: turbo_rig_recorder        # first results only once it records every topic
     stop_on_done: true                    # exit once the last block is analysed
 
 turbo_rig_recorder:

@@ -26,8 +26,8 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64, Float64MultiArray, String
 
 from turbo_rig.ros import topics
-from turbo_rig.ros.common import (declare, flush_publishers, resolve_config, run,
-                                  set_sim_time)
+from turbo_rig.ros.common import (declare, flush_publishers, node_list, resolve_config, run,
+                                  set_sim_time, wait_matched)
 
 OK, WARN, ERROR = b'\x00', b'\x01', b'\x02'
 
@@ -89,6 +89,14 @@ class AnalyzerNode(Node):
         rrd = declare(self, 'rrd', '', 'write a rerun .rrd here ("" = no file)')
         port = declare(self, 'rerun_port', 0,
                        'serve the rerun stream on 127.0.0.1:<port> (0 = off)', 0, 65535)
+        self.wait_nodes = node_list(declare(
+            self, 'wait_nodes', '', 'before the first results, wait until these nodes '
+            '(comma-separated) subscribe to every analysis topic and DDS has matched them, so '
+            'no window is lost (config/rig.yaml: the recorder)'))
+        self.subs_timeout = declare(self, 'subscriber_timeout', 30.0,
+                                    'wall seconds to wait for them, then a WARN; read-only',
+                                    0.0, 3600.0)
+        self._outputs_ready = not self.wait_nodes
         self.stop_on_done = declare(self, 'stop_on_done', False,
                                     'exit after /rig/sweep/done (once the queue is drained)',
                                     on_set=lambda v: setattr(self, 'stop_on_done', v))
@@ -127,11 +135,11 @@ class AnalyzerNode(Node):
                                  topics.BLOCKS)
         for key in self.parts:
             self.create_subscription(PointStamped, topics.probe_topic(*key, 'keyphasor'),
-                                     lambda m, k=key: self._on_kp(k, m), topics.BLOCKS)
+                                     lambda m, k=key: self._on_kp(k, m), topics.PER_REV)
             if self.view is not None:
                 self.create_subscription(PolygonStamped, topics.probe_topic(*key, 'orbit'),
                                          lambda m, k=key: self._on_orbit(k, m),
-                                         topics.RELIABLE)
+                                         topics.PER_REV)
         self.create_subscription(Float64MultiArray, topics.ECCENTRICITY, self._on_ecc,
                                  topics.RELIABLE)
         self.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._on_diag,
@@ -215,7 +223,34 @@ class AnalyzerNode(Node):
         return self.get_clock().now().nanoseconds * 1e-9
 
     # ---------------------------------------------------------------- analysis
+    def _outputs(self):
+        """The publishers of the analysis results (what a recorder must not miss)."""
+        return list(self._pubs.values()) + [self.pub_speed, self.pub_events, self.pub_diag,
+                                            self.pub_progress, self.pub_done]
+
+    def _wait_for_outputs(self):
+        """Before the first results: until ``wait_nodes`` subscribe to every analysis topic
+        and the subscriptions are matched (at most ``subscriber_timeout`` s), then a WARN
+        names what is missing. A recorder that discovers topics in passes would otherwise
+        miss the first windows on the topics it matched last (seen in a loaded run: 12 of
+        13 windows on /rig/analysis/speed).
+        """
+        self._outputs_ready = True
+        left = wait_matched(self, self.wait_nodes, self._outputs(), self.subs_timeout)
+        if left:
+            text = 'publishing before %s subscribed: %s' % (
+                ', '.join(self.wait_nodes),
+                '; '.join('%s (%s)' % tw for tw in left[:3]) +
+                ('; %d more' % (len(left) - 3) if len(left) > 3 else ''))
+            self.get_logger().warning(text)
+            arr = DiagnosticArray()
+            arr.status = [DiagnosticStatus(level=WARN, name='turbo_rig/analyzer/subscribers',
+                                           message=text, hardware_id='turbo_rig_analyzer')]
+            self.pub_diag.publish(arr)
+
     def _on_block(self, msg):
+        if not self._outputs_ready:
+            self._wait_for_outputs()
         w0 = time.monotonic()
         self._last_block = w0
         self.n_blocks += 1

@@ -140,6 +140,39 @@ def missing_subscribers(node, wanted, topics_=None):
     return [n for n in wanted if n not in {f[1] for f in found}], found
 
 
+def unmatched(node, wanted, publishers):
+    """What still keeps ``publishers`` from reaching the ``wanted`` nodes: a list of
+    ``(topic, why)``, empty once every wanted node subscribes to every topic (from the ROS
+    graph) and each publisher has matched as many readers as the graph lists (DDS matching
+    runs after discovery: a reader the graph shows may not receive yet). With ``wanted``
+    empty only the matching is checked.
+    """
+    out = []
+    for pub in publishers:
+        infos = node.get_subscriptions_info_by_topic(pub.topic_name)
+        names = {i.node_name for i in infos}
+        missing = [n for n in wanted if n not in names]
+        if missing:
+            out.append((pub.topic_name, 'no subscription of %s' % ', '.join(missing)))
+        elif pub.get_subscription_count() < len(infos):
+            out.append((pub.topic_name, '%d of %d subscriptions matched'
+                        % (pub.get_subscription_count(), len(infos))))
+    return out
+
+
+def wait_matched(node, wanted, publishers, timeout, stop=None):
+    """Block until :func:`unmatched` is empty, at most ``timeout`` s (wall), or until the
+    ``stop`` event is set; returns what is still unmatched (empty = ready).
+    """
+    end = time.monotonic() + timeout
+    left = unmatched(node, wanted, publishers)
+    while left and time.monotonic() < end and node.context.ok() and \
+            not (stop is not None and stop.is_set()):
+        time.sleep(0.02)
+        left = unmatched(node, wanted, publishers)
+    return left
+
+
 def flush_publishers(node, timeout=3.0):
     """Wait (up to ``timeout`` s in all) until the subscribers have acknowledged everything
     ``node`` published, so nothing is lost when the process exits and its publishers are

@@ -125,14 +125,43 @@ class RecorderNode(Node):
                 continue
             self.writer.add_topic(name, msgtype, offered)
             self._subs[name] = self.create_subscription(
-                cls, name, lambda data, topic=name: self._on_message(topic, data), qos,
-                raw=True)
+                cls, name, lambda data, info, topic=name: self._on_message(
+                    topic, data, info.get('received_timestamp')), qos, raw=True)
             self.get_logger().debug('recording %s [%s]' % (name, msgtype))
 
-    def poll(self):
-        """After a stop signal: done once no message has come for ``DRAIN_QUIET`` s (the
-        queue delivered before the signal is written), or after ``DRAIN_MAX`` s.
+    def take_all(self, limit=2000):
+        """Take and write every message waiting on any subscription (at most ``limit``).
+
+        The executor's ``spin_once`` rebuilds its wait set over all ~60 subscriptions for
+        each message it hands to a callback (about 0.1 ms idle, 1.5 ms on a loaded machine);
+        taking each subscription's queue directly costs a few microseconds per message, so
+        a recorder this fast keeps up with 4,000 per-revolution messages per second. The
+        log time is the middleware's reception time, as rosbag2 records it.
         """
+        n = 0
+        for topic, sub in list(self._subs.items()):
+            if sub is None:
+                continue
+            try:
+                with sub.handle:
+                    while n < limit:
+                        got = sub.handle.take_message(sub.msg_type, True)
+                        if got is None:
+                            break
+                        n += 1
+                        self._on_message(topic, got[0], got[1].get('received_timestamp'))
+            except Exception:           # destroyed meanwhile (shutting down)
+                if self.context.ok():
+                    raise
+                return n
+        return n
+
+    def poll(self):
+        """Take what is waiting (:meth:`take_all`); after a stop signal: done once no message
+        has come for ``DRAIN_QUIET`` s (the queue delivered before the signal is written),
+        or after ``DRAIN_MAX`` s.
+        """
+        self.take_all()     # then spin_once: the timers and a message that woke it
         if not self.stop_requested or self.done:
             return
         now = time.monotonic()
@@ -141,10 +170,10 @@ class RecorderNode(Node):
         if now - self._last_msg >= DRAIN_QUIET or now - self._drain_from >= DRAIN_MAX:
             self.done = True
 
-    def _on_message(self, topic, data):
+    def _on_message(self, topic, data, stamp_ns=None):
         self._last_msg = time.monotonic()
         try:
-            self.writer.write(topic, data, time.time_ns())
+            self.writer.write(topic, data, stamp_ns or time.time_ns())
         except (ValueError, IndexError, struct.error) as exc:   # never die on one message
             self.rejected[topic] = self.rejected.get(topic, 0) + 1
             if self.rejected[topic] == 1:

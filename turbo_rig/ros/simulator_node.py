@@ -30,7 +30,7 @@ from visualization_msgs.msg import MarkerArray
 from turbo_rig.config.schema import SOLVER_METHODS
 from turbo_rig.ros import topics
 from turbo_rig.ros.common import (declare, flush_publishers, missing_subscribers,
-                                  node_list, resolve_config, run)
+                                  node_list, resolve_config, run, unmatched)
 
 OK, WARN, ERROR = b'\x00', b'\x01', b'\x02'
 # a setpoint stamped at most this far (s, sim time) ahead of the clock is a profile knot
@@ -111,9 +111,9 @@ class SimulatorNode(Node):
                                     on_set=self._setter('marker_scale'))
         self.wait_nodes = node_list(declare(
             self, 'wait_nodes', '', 'before t = 0, wait until these nodes (comma-separated) '
-            'subscribe to this node\'s topics, and their subscriptions have been steady for '
-            '0.5 s, so no message of the run is lost (config/rig.yaml: analyzer, recorder, '
-            'sweep)'))
+            'subscribe to this node\'s topics, their subscriptions have been steady for '
+            '0.5 s and DDS has matched them, so no message of the run is lost '
+            '(config/rig.yaml: analyzer, recorder, sweep)'))
         self.wait_subs = declare(self, 'wait_subscribers', 0,
                                  'before t = 0, wait until the waveform topic has this many '
                                  'subscribers (analyzer, recorder) so no block is lost', 0, 100)
@@ -211,9 +211,9 @@ class SimulatorNode(Node):
                 self.pub_pos[key] = self.create_publisher(
                     PointStamped, topics.probe_topic(name, part, 'position'), q)
                 self.pub_orbit[key] = self.create_publisher(
-                    PolygonStamped, topics.probe_topic(name, part, 'orbit'), q)
+                    PolygonStamped, topics.probe_topic(name, part, 'orbit'), topics.PER_REV)
                 self.pub_kp[key] = self.create_publisher(
-                    PointStamped, topics.probe_topic(name, part, 'keyphasor'), topics.BLOCKS)
+                    PointStamped, topics.probe_topic(name, part, 'keyphasor'), topics.PER_REV)
         self.channels = ['t[s]', 'phi[rad]', 'speed[rad/s]']
         for name, part in self.parts:
             self.channels += ['%s/%s/x[m]' % (name, part), '%s/%s/y[m]' % (name, part)]
@@ -334,10 +334,16 @@ class SimulatorNode(Node):
         if time.monotonic() - self._clock_wall >= 1.0:
             self._publish_clock(self.core.t)
 
+    def _data_publishers(self):
+        """The publishers of the run's data (not /rosout, /parameter_events)."""
+        data = ('/rig', '/clock', '/diagnostics')
+        return [p for p in self.publishers if p.topic_name.startswith(data)]
+
     def _wait_for_nodes(self, end, steady=0.5):
-        """Before t = 0: until every node of ``wait_nodes`` subscribes to this node's topics
-        and the subscriptions have not changed for ``steady`` s (a recorder discovers the
-        topics in passes), or until ``end`` (wall); then a WARN names the missing nodes.
+        """Before t = 0: until every node of ``wait_nodes`` subscribes to this node's topics,
+        the subscriptions have not changed for ``steady`` s (a recorder discovers the
+        topics in passes) and DDS has matched every one of them, or until ``end`` (wall);
+        then a WARN names the missing nodes.
         """
         if not self.wait_nodes:
             return
@@ -346,7 +352,8 @@ class SimulatorNode(Node):
             missing, found = missing_subscribers(self, self.wait_nodes)
             if found != last:
                 last, since = found, time.monotonic()
-            elif not missing and time.monotonic() - since >= steady:
+            elif not missing and time.monotonic() - since >= steady and \
+                    not unmatched(self, [], self._data_publishers()):
                 self.get_logger().info('subscribed: %s' % ', '.join(self.wait_nodes))
                 return
             self._stop.wait(0.05)
@@ -631,7 +638,9 @@ class SimulatorNode(Node):
         with self._sp_event:
             self._sp_event.notify_all()
         self._thread.join(timeout=8.0)     # a chunk in progress ends first (< rig grace)
-        flush_publishers(self)     # the last chunk reaches a recorder before we exit
+        # the last chunks reach a lagging recorder before we exit (10 s: a recorder
+        # seconds behind on a loaded machine; no wait once everything is acknowledged)
+        flush_publishers(self, timeout=10.0)
         s = self.stats
         print('turbo-rig-simulator: t = %.4f s, %d chunks, real-time factor %.3g%s'
               % (self.core.t, s['chunks'], s['rtf'],

@@ -58,6 +58,12 @@ SENSOR = qos_profile_sensor_data
 # the analyzer must not lose waveform blocks: reliable, deep queue
 BLOCKS = QoSProfile(depth=200, reliability=ReliabilityPolicy.RELIABLE,
                     history=HistoryPolicy.KEEP_LAST, durability=DurabilityPolicy.VOLATILE)
+# once-per-revolution streams (keyphasor, orbit): 500 messages per simulated second per
+# probe at 30,000 rpm, so a recorder lagging by a second of sim time (seconds of wall time
+# on a loaded machine) would overrun depth 500; 4,000 = 8 s of sim time at 30,000 rpm, at
+# most ~2.5 MB per orbit writer (600-byte polygons)
+PER_REV = QoSProfile(depth=4000, reliability=ReliabilityPolicy.RELIABLE,
+                     history=HistoryPolicy.KEEP_LAST, durability=DurabilityPolicy.VOLATILE)
 
 # end of the analysis (latched): its counts, so a recorder finalises only once it has them
 ANALYSIS_DONE = AN + '/done'                          # diagnostic_msgs/DiagnosticArray

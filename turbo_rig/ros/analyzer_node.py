@@ -18,7 +18,7 @@ import time
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import PointStamped, PolygonStamped
+from geometry_msgs.msg import PointStamped
 from rclpy.clock import Clock, ClockType
 from rclpy.duration import Duration
 from rclpy.node import Node
@@ -38,6 +38,34 @@ def event_text(bearing, ev, at_end=False):
         'still present at the end of the run, last' if at_end else 'clearance')
     return ('%s %s film instability %s at %.1f rad/s (%.0f rpm), whirl ratio %.3f'
             % (bearing, ev.film, what, ev.speed, ev.speed * 60 / (2 * np.pi), ev.whirl_ratio))
+
+
+def revolution_strips(carry, t, rev, xy):
+    """Split samples into whole revolutions: ``(times, strips, carry)``.
+
+    ``t`` (s), ``rev`` (revolution number of each sample, floor(phi / 2 pi)) and ``xy``
+    ((n, 2) m) continue the ``carry`` of the previous call (None at the start). Each strip
+    holds one revolution's samples plus the next revolution's first sample (a closed orbit)
+    and is stamped with that sample's time; the unfinished revolution is the new carry.
+    The first revolution seen is partial and is dropped; so is the carry when ``rev`` goes
+    backwards (a restart).
+    """
+    if carry is not None and carry[1].size and rev.size and rev[0] < carry[1][-1]:
+        carry = None
+    if carry is None:
+        tt, rr_, pts, whole = t, rev, xy, False
+    else:
+        tt = np.concatenate([carry[0], t])
+        rr_ = np.concatenate([carry[1], rev])
+        pts = np.concatenate([carry[2], xy])
+        whole = carry[3]
+    times, strips, a = [], [], 0
+    for b in (np.flatnonzero(np.diff(rr_)) + 1).tolist():   # first sample of a new rev
+        if whole and b - a >= 2:
+            times.append(float(tt[b]))
+            strips.append(pts[a:b + 1])
+        a, whole = b, True
+    return times, strips, (tt[a:], rr_[a:], pts[a:], whole)
 
 
 class AnalyzerNode(Node):
@@ -133,13 +161,17 @@ class AnalyzerNode(Node):
                                                   topics.RELIABLE)
         self.create_subscription(Float64MultiArray, topics.WAVEFORM, self._on_block,
                                  topics.BLOCKS)
-        for key in self.parts:
-            self.create_subscription(PointStamped, topics.probe_topic(*key, 'keyphasor'),
-                                     lambda m, k=key: self._on_kp(k, m), topics.PER_REV)
-            if self.view is not None:
-                self.create_subscription(PolygonStamped, topics.probe_topic(*key, 'orbit'),
-                                         lambda m, k=key: self._on_orbit(k, m),
-                                         topics.PER_REV)
+        # keyphasor samples: one block per chunk (/rig/keyphasors); the per-probe topics only
+        # until the first block comes (a bag recorded before the blocks existed)
+        self.create_subscription(Float64MultiArray, topics.KEYPHASORS, self._on_kp_block,
+                                 topics.BLOCKS)
+        self._kp_subs = [self.create_subscription(
+            PointStamped, topics.probe_topic(*key, 'keyphasor'),
+            lambda m, k=key: self._on_kp(k, m), topics.PER_REV) for key in self.parts]
+        self._kp_last = {}          # probe -> sim time of the last keyphasor taken in
+        # rerun orbits: one revolution of the waveform's samples, phi from 2 pi k to 2 pi
+        # (k + 1); a revolution's samples wait here until the next one starts
+        self._orbit_carry = {}
         self.create_subscription(Float64MultiArray, topics.ECCENTRICITY, self._on_ecc,
                                  topics.RELIABLE)
         self.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._on_diag,
@@ -174,16 +206,53 @@ class AnalyzerNode(Node):
         return None if off <= on else 'onset_off %r above onset_on %r' % (off, on)
 
     # ---------------------------------------------------------------- inputs
-    def _on_kp(self, key, msg):
-        t = topics.stamp_to_s(msg.header.stamp)
-        self.core.add_keyphasor(key[0], key[1], t, msg.point.x, msg.point.y)
+    def _add_keyphasor(self, key, t, x, y):
+        """One keyphasor sample (s, m); one already taken in (same time) is skipped."""
+        if t <= self._kp_last.get(key, -np.inf) + 1e-7:
+            return
+        self._kp_last[key] = t
+        self.core.add_keyphasor(key[0], key[1], t, x, y)
         if self.view is not None:
-            self.view.poincare(t, key[0], key[1], msg.point.x, msg.point.y)
+            self.view.poincare(t, key[0], key[1], x, y)
 
-    def _on_orbit(self, key, msg):
-        pts = msg.polygon.points
-        self.view.orbit(topics.stamp_to_s(msg.header.stamp), key[0], key[1],
-                        [p.x for p in pts], [p.y for p in pts])
+    def _on_kp(self, key, msg):
+        self._add_keyphasor(key, topics.stamp_to_s(msg.header.stamp), msg.point.x,
+                            msg.point.y)
+
+    def _on_kp_block(self, msg):
+        """A chunk's keyphasors of every probe (/rig/keyphasors): 50 messages per simulated
+        second instead of 2,000 callbacks at 30,000 rpm.
+        """
+        if self._kp_subs:           # the blocks come: the per-probe topics are not needed
+            for sub in self._kp_subs:
+                self.destroy_subscription(sub)
+            self._kp_subs = []
+        try:
+            names, data = topics.parse_table(msg)
+            cols = [(key, names.index('%s/%s/x[m]' % key), names.index('%s/%s/y[m]' % key))
+                    for key in self.parts]
+            it = names.index('t[s]')
+        except (IndexError, ValueError, AttributeError) as exc:
+            self.core.reject('unreadable keyphasor block: %s' % exc)
+            return
+        for row in data.tolist():
+            for key, ix, iy in cols:
+                self._add_keyphasor(key, row[it], row[ix], row[iy])
+
+    def _log_orbits(self, names, data):
+        """Rerun orbits from a waveform block: each completed revolution as one strip."""
+        try:
+            t = data[:, names.index('t[s]')]
+            rev = np.floor(data[:, names.index('phi[rad]')] / (2 * np.pi)).astype(np.int64)
+            cols = {key: (names.index('%s/%s/x[m]' % key), names.index('%s/%s/y[m]' % key))
+                    for key in self.parts}
+        except ValueError:
+            return
+        for key, (ix, iy) in cols.items():
+            times, strips, self._orbit_carry[key] = revolution_strips(
+                self._orbit_carry.get(key), t, rev, data[:, [ix, iy]])
+            if strips:
+                self.view.orbits(key[0], key[1], times, strips)
 
     def _on_speeds(self, msg):
         t = topics.stamp_to_s(msg.header.stamp)
@@ -262,6 +331,8 @@ class AnalyzerNode(Node):
             self.core.reject('unreadable waveform block: %s' % exc)
         else:
             self.get_logger().debug('block %d: %d samples' % (self.n_blocks, data.shape[0]))
+            if self.view is not None:
+                self._log_orbits(names, data)
             try:
                 results = self.core.add_block(fs, names, data)
             except Exception as exc:     # never die on one block: report it and go on

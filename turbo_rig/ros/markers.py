@@ -9,6 +9,8 @@ Per bearing and part (``ns`` = ``<bearing>/<part>``): id 0 the last complete rev
 (LINE_STRIP), id 1 the centre now (SPHERE), id 2 the clearance circle (LINE_STRIP, radius
 C_i + C_o for the journal, C_o for the ring, about the housing centre).
 """
+import functools
+
 import numpy as np
 from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
@@ -41,6 +43,13 @@ def _points(xy, scale):
     return [Point(x=float(x) * scale, y=float(y) * scale, z=0.0) for x, y in xy]
 
 
+@functools.lru_cache(maxsize=64)
+def _circle_points(radius, scale, n=73):
+    """The clearance circle's points (the same in every chunk: built once)."""
+    th = np.linspace(0.0, 2 * np.pi, n)
+    return _points(np.column_stack([radius * np.cos(th), radius * np.sin(th)]), scale)
+
+
 def bearing_markers(t, probes, scale=1000.0):
     """MarkerArray at sim time ``t`` (s).
 
@@ -66,10 +75,8 @@ def bearing_markers(t, probes, scale=1000.0):
         m.pose.position.y = float(p['position'][1]) * scale
         arr.markers.append(m)
         if radius > 0:
-            th = np.linspace(0.0, 2 * np.pi, 73)
             m = _marker(ns, 2, Marker.LINE_STRIP, frame, stamp, (0.5 * width, 0.0, 0.0), rgb,
                         alpha=0.5)
-            m.points = _points(np.column_stack([radius * np.cos(th), radius * np.sin(th)]),
-                               scale)
+            m.points = _circle_points(float(radius), float(scale))
             arr.markers.append(m)
     return arr

@@ -210,6 +210,21 @@ class RigView:
                                                                     PALETTE[0])],
                                      radii=[0.15]))
 
+    def orbits(self, bearing, part, times, strips):
+        """Several revolutions at once: ``strips[i]`` ((n, 2) m) at sim time ``times[i]``
+        (s), in one column send (a tenth of the cost of one log call per revolution).
+        """
+        if not len(strips):
+            return
+        color = self.colors.get((bearing, part), PALETTE[0])
+        pts = [np.column_stack([s[:, 0] * UM, -s[:, 1] * UM]) for s in strips]    # y up
+        n = len(pts)
+        self.rec.send_columns(
+            'rig/%s/%s/orbit' % (bearing, part),
+            indexes=[rr.TimeColumn('sim_time', duration=np.asarray(times, dtype=float))],
+            columns=rr.LineStrips2D.columns(strips=pts, colors=[color] * n,
+                                            radii=[0.15] * n))
+
     def poincare(self, t, bearing, part, x, y):
         """Once-per-revolution sample (m); the last ``poincare_keep`` points are shown.
 

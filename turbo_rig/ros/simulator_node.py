@@ -19,7 +19,7 @@ import time
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import Point32, PointStamped, PolygonStamped
+from geometry_msgs.msg import PointStamped, PolygonStamped
 from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
@@ -28,7 +28,7 @@ from std_msgs.msg import Bool, Float64, Float64MultiArray
 from visualization_msgs.msg import MarkerArray
 
 from turbo_rig.config.schema import SOLVER_METHODS
-from turbo_rig.ros import topics
+from turbo_rig.ros import cdr, topics
 from turbo_rig.ros.common import (declare, flush_publishers, missing_subscribers,
                                   node_list, resolve_config, run, unmatched)
 
@@ -214,6 +214,10 @@ class SimulatorNode(Node):
                     PolygonStamped, topics.probe_topic(name, part, 'orbit'), topics.PER_REV)
                 self.pub_kp[key] = self.create_publisher(
                     PointStamped, topics.probe_topic(name, part, 'keyphasor'), topics.PER_REV)
+        self.pub_kp_block = self.create_publisher(Float64MultiArray, topics.KEYPHASORS,
+                                                  topics.BLOCKS)
+        self.kp_channels = ['t[s]'] + ['%s/%s/%s[m]' % (name, part, ax)
+                                       for name, part in self.parts for ax in 'xy']
         self.channels = ['t[s]', 'phi[rad]', 'speed[rad/s]']
         for name, part in self.parts:
             self.channels += ['%s/%s/x[m]' % (name, part), '%s/%s/y[m]' % (name, part)]
@@ -582,40 +586,54 @@ class SimulatorNode(Node):
         fp.header.frame_id = 'oil_feed'
         fp.fluid_pressure = float(r.feed)
         self.pub_feed.publish(fp)
-        # keyphasor samples and per-revolution orbits (finite checks and float conversion
-        # once per chunk and probe, not per sample)
-        rows = np.flatnonzero(r.is_sample | r.is_rev).tolist()
-        is_rev = r.is_rev.tolist()
-        probe = {}
-        for key in self.parts:
-            xy = (r.journal if key[1] == 'journal' else r.ring)[key[0]]
-            probe[key] = (xy.tolist(), np.isfinite(xy).all(axis=1).tolist())
-        for i in rows:
-            rev = is_rev[i]
-            for key in self.parts:
-                pts, finite = probe[key]
-                if not finite[i]:
-                    continue
-                x, y = pts[i]
-                buf = self._orbit_buf.setdefault(key, [])
-                buf.append(Point32(x=x, y=y, z=0.0))
-                if rev:
-                    stamp = topics.s_to_stamp(r.t[i], Clock().clock)
-                    kp = PointStamped()
-                    kp.header.stamp = stamp
-                    kp.header.frame_id = topics.frame_id(*key)
-                    kp.point.x, kp.point.y = x, y
-                    self.pub_kp[key].publish(kp)
-                    if len(buf) > 2 and (self._revs + 1) % self.orbit_every == 0:
-                        pg = PolygonStamped()
-                        pg.header = kp.header
-                        pg.polygon.points = buf
-                        self.pub_orbit[key].publish(pg)
-                        self._last_orbit[key] = [(q.x, q.y) for q in buf]
-                    self._orbit_buf[key] = [buf[-1]]
-            if rev:
-                self._revs += 1
+        self._publish_per_revolution(r)
         self._publish_markers(r)
+
+    def _publish_per_revolution(self, r):
+        """Keyphasor samples and orbits of the chunk's revolutions, per probe, and the
+        chunk's keyphasor block (/rig/keyphasors, for the analyzer).
+
+        The messages are built as CDR bytes from the arrays (:mod:`turbo_rig.ros.cdr`) and
+        published raw: 4,000 messages per simulated second at 30,000 rpm cost 5-10 times
+        more as rclpy objects. An orbit is the samples from one keyphasor to the next,
+        both included; a sample that is not finite is left out (and a keyphasor that is not
+        finite is not published: its revolution's orbit runs on to the next).
+        """
+        rows = np.flatnonzero(r.is_sample | r.is_rev)
+        rev_pos = np.flatnonzero(r.is_rev[rows])          # positions in rows
+        t_rev = r.t[rows[rev_pos]]
+        stamps = [cdr.stamp_parts(t) for t in t_rev]
+        kp_cols, kp_finite = [t_rev], np.ones(rev_pos.size, dtype=bool)
+        for key in self.parts:
+            xy = (r.journal if key[1] == 'journal' else r.ring)[key[0]][rows]
+            finite = np.isfinite(xy).all(axis=1)
+            frame = topics.frame_id(*key)
+            buf = self._orbit_buf.get(key, np.empty((0, 2)))
+            start = 0
+            for n, pos in enumerate(rev_pos):
+                seg = xy[start:pos + 1]
+                buf = np.concatenate([buf, seg[finite[start:pos + 1]]])
+                start = pos + 1
+                if not finite[pos]:
+                    continue
+                sec, ns = stamps[n]
+                x, y = float(xy[pos, 0]), float(xy[pos, 1])
+                self.pub_kp[key].publish(cdr.point_stamped(sec, ns, frame, x, y))
+                if len(buf) > 2 and (self._revs + n + 1) % self.orbit_every == 0:
+                    self.pub_orbit[key].publish(cdr.polygon_stamped(sec, ns, frame, buf))
+                    self._last_orbit[key] = buf
+                buf = buf[-1:]
+            seg = xy[start:]
+            self._orbit_buf[key] = np.concatenate([buf, seg[finite[start:]]])
+            kp_cols += [xy[rev_pos, 0], xy[rev_pos, 1]]
+            kp_finite &= finite[rev_pos]
+        self._revs += rev_pos.size
+        if rev_pos.size and kp_finite.any():
+            block = np.column_stack(kp_cols)[kp_finite]
+            msg = Float64MultiArray()
+            topics.table_layout(msg, 'revolutions', block.shape[0], self.kp_channels)
+            msg.data = array.array('d', block.ravel().tobytes())
+            self.pub_kp_block.publish(msg)
 
     def _publish_markers(self, r):
         """/rig/markers: the bearings at the end of the chunk, for RViz."""

@@ -17,6 +17,8 @@ SWEEP_DONE = NS + '/sweep/done'                       # std_msgs/Bool (latched)
 # simulator outputs
 SPEEDS = NS + '/speeds'                               # sensor_msgs/JointState, rad/s
 WAVEFORM = NS + '/waveform'                           # std_msgs/Float64MultiArray
+# the chunk's keyphasor samples of every probe: revolutions x (t, x, y per probe)
+KEYPHASORS = NS + '/keyphasors'                       # std_msgs/Float64MultiArray, s, m
 ECCENTRICITY = NS + '/film/eccentricity'              # std_msgs/Float64MultiArray, e/C
 FILM_TEMPERATURE = NS + '/film/temperature'          # std_msgs/Float64MultiArray, K
 FEED_PRESSURE = NS + '/feed_pressure'                 # sensor_msgs/FluidPressure, Pa
@@ -87,6 +89,28 @@ def waveform_layout(msg, n_samples, channels, sample_rate_hz):
     ]
     msg.layout.data_offset = 0
     return msg
+
+
+def table_layout(msg, rows_label, n_rows, channels):
+    """Fill ``msg.layout`` (Float64MultiArray): dim 0 ``rows_label`` (n_rows), dim 1 the
+    channels (names ``name[unit]`` joined by ``,``), row major.
+    """
+    from std_msgs.msg import MultiArrayDimension
+    nc = len(channels)
+    msg.layout.dim = [
+        MultiArrayDimension(label=rows_label, size=n_rows, stride=n_rows * nc),
+        MultiArrayDimension(label=','.join(channels), size=nc, stride=nc),
+    ]
+    msg.layout.data_offset = 0
+    return msg
+
+
+def parse_table(msg):
+    """``(channel_names, data[n_rows, n_channels])`` of a :func:`table_layout` message."""
+    import numpy as np
+    d0, d1 = msg.layout.dim[0], msg.layout.dim[1]
+    data = np.asarray(msg.data, dtype=float)[msg.layout.data_offset:]
+    return d1.label.split(','), data.reshape(d0.size, d1.size)
 
 
 def parse_waveform(msg):

@@ -1,0 +1,93 @@
+"""The analyzer's per-chunk inputs: keyphasor blocks and orbits cut from the waveform.
+
+At 30,000 rpm the per-probe keyphasor and orbit topics are 4,000 messages per simulated
+second; the analyzer takes the keyphasors as one /rig/keyphasors block per chunk and cuts
+the rerun orbits from the waveform block itself.
+"""
+import os
+
+import numpy as np
+
+from ros_helpers import ros  # noqa: F401
+
+from geometry_msgs.msg import PointStamped  # noqa: E402
+from rclpy.parameter import Parameter  # noqa: E402
+from std_msgs.msg import Float64MultiArray  # noqa: E402
+
+from turbo_rig.ros import topics  # noqa: E402
+from turbo_rig.ros.analyzer_node import revolution_strips  # noqa: E402
+
+CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'config',
+                      'paper_turbocharger.yaml')
+
+
+def _samples(n, fs=20000.0, rev_s=0.002):
+    t = np.arange(n) / fs
+    phi = 2 * np.pi * t / rev_s + 0.3                 # starts mid-revolution
+    xy = np.column_stack([np.cos(phi), np.sin(phi)]) * 1e-5
+    return t, np.floor(phi / (2 * np.pi)).astype(np.int64), xy
+
+
+def test_revolution_strips_whole_revolutions_whatever_the_blocks():
+    t, rev, xy = _samples(1000)                      # 25 revolutions of 40 samples
+    times, strips, carry = revolution_strips(None, t, rev, xy)
+    # the first (partial) revolution is dropped, the last (unfinished) one is carried
+    assert len(strips) == rev[-1] - rev[0] - 1
+    for tk, s in zip(times, strips):
+        k = np.flatnonzero(t == tk)[0]             # the strip ends on the next rev's first
+        assert rev[k] == rev[k - 1] + 1
+        assert np.array_equal(s[-1], xy[k])
+        assert len(s) in (41, 42)                    # 40 samples per rev, closed
+        assert len(set(rev[k - len(s) + 1:k])) == 1
+    # the same strips when the samples come in uneven blocks
+    got_t, got_s, c = [], [], None
+    for a, b in ((0, 7), (7, 300), (300, 301), (301, 640), (640, 1000)):
+        tt, ss, c = revolution_strips(c, t[a:b], rev[a:b], xy[a:b])
+        got_t += tt
+        got_s += ss
+    assert got_t == times
+    assert all(np.array_equal(p, q) for p, q in zip(got_s, strips))
+    assert np.array_equal(c[0], carry[0])
+    # a restart (revolutions back to 0): the carry is dropped, not joined
+    tt, ss, c2 = revolution_strips(c, t[:100], rev[:100], xy[:100])
+    assert len(ss) == rev[99] - rev[0] - 1 and tt[0] == t[np.flatnonzero(np.diff(rev))[1] + 1]
+
+
+def _kp_block(rows, parts):
+    names = ['t[s]'] + ['%s/%s/%s[m]' % (b, p, ax) for b, p in parts for ax in 'xy']
+    msg = Float64MultiArray()
+    data = np.asarray(rows, dtype=float)
+    topics.table_layout(msg, 'revolutions', data.shape[0], names)
+    msg.data = data.ravel().tolist()
+    return msg
+
+
+def test_keyphasor_blocks_replace_the_per_probe_topics(ros):  # noqa: F811
+    from turbo_rig.ros.analyzer_node import AnalyzerNode
+    an = ros.add(AnalyzerNode(context=ros.context, parameter_overrides=[
+        Parameter('config', value=CONFIG)]))
+    node = ros.node('feeder')
+    key = an.parts[0]
+    per_probe = node.create_publisher(PointStamped, topics.probe_topic(*key, 'keyphasor'),
+                                      topics.PER_REV)
+    blocks = node.create_publisher(Float64MultiArray, topics.KEYPHASORS, topics.BLOCKS)
+    assert ros.wait_for(lambda: per_probe.get_subscription_count() > 0 and
+                        blocks.get_subscription_count() > 0)
+    # an old bag: per-probe keyphasors only
+    m = PointStamped()
+    topics.s_to_stamp(0.001, m.header.stamp)
+    m.point.x, m.point.y = 1e-6, 2e-6
+    per_probe.publish(m)
+    assert ros.wait_for(lambda: an.core._kp_seen.get(key) == 1)
+    # blocks: every probe's samples; the one already taken in (t = 0.001) not twice
+    rows = [[0.001] + [1e-6, 2e-6] * len(an.parts),
+            [0.003] + [3e-6, 4e-6] * len(an.parts),
+            [0.005] + [5e-6, 6e-6] * len(an.parts)]
+    blocks.publish(_kp_block(rows, an.parts))
+    assert ros.wait_for(lambda: all(an.core._kp_seen.get(k) == 3 for k in an.parts))
+    for k in an.parts:
+        got = an.core._keyphasors(k, 0.0, 1.0)
+        assert [s[0] for s in got] == [0.001, 0.003, 0.005]
+        assert got[-1][1:] == (5e-6, 6e-6)
+    assert an._kp_subs == []                # the per-probe subscriptions are gone
+    assert ros.wait_for(lambda: per_probe.get_subscription_count() == 0)

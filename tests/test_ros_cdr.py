@@ -1,0 +1,62 @@
+"""The hand-built CDR of turbo_rig.ros.cdr is what rclpy serialises, byte for byte.
+
+rclpy leaves its alignment padding uninitialised (seen: the bytes of an earlier string), so
+the comparison masks the padding: every byte outside it must be equal, the lengths too, and
+rclpy must read the bytes back as the same message.
+"""
+import numpy as np
+import pytest
+
+pytest.importorskip('rclpy')
+from geometry_msgs.msg import Point32, PointStamped, PolygonStamped  # noqa: E402
+from rclpy.serialization import deserialize_message, serialize_message  # noqa: E402
+
+from turbo_rig.ros import cdr  # noqa: E402
+
+FRAMES = ['', 'a', 'ab', 'abc', 'abcd', 'turbine_housing', 'compressor_housing']
+
+
+def _padding(frame, total):
+    """Byte positions of the padding after the frame_id string (and nowhere else)."""
+    end = 4 + 8 + 4 + len(frame.encode()) + 1          # encapsulation, stamp, length, text
+    return set(range(end, end + (-(end - 4)) % (8 if total else 4)))
+
+
+def _equal_but_padding(a, b, pad):
+    assert len(a) == len(b)
+    diff = {i for i in range(len(a)) if a[i] != b[i]}
+    assert diff <= pad, sorted(diff - pad)
+
+
+@pytest.mark.parametrize('frame', FRAMES)
+def test_point_stamped_bytes(frame):
+    m = PointStamped()
+    m.header.frame_id = frame
+    m.header.stamp.sec, m.header.stamp.nanosec = 12, 999999999
+    m.point.x, m.point.y, m.point.z = 1.25e-5, -3.5e-6, 0.0
+    b = cdr.point_stamped(12, 999999999, frame, 1.25e-5, -3.5e-6)
+    _equal_but_padding(serialize_message(m), b, _padding(frame, True))
+    assert deserialize_message(b, PointStamped) == m
+
+
+@pytest.mark.parametrize('frame', FRAMES)
+@pytest.mark.parametrize('n', [0, 1, 41])
+def test_polygon_stamped_bytes(frame, n):
+    xy = np.random.default_rng(n).normal(scale=1e-5, size=(n, 2))
+    m = PolygonStamped()
+    m.header.frame_id = frame
+    m.header.stamp.sec, m.header.stamp.nanosec = 7, 5
+    m.polygon.points = [Point32(x=float(x), y=float(y), z=0.0) for x, y in xy]
+    b = cdr.polygon_stamped(7, 5, frame, xy)
+    _equal_but_padding(serialize_message(m), b, _padding(frame, False))
+    # float32 on the wire, rounded alike: what rclpy reads back from its own bytes
+    assert deserialize_message(b, PolygonStamped) == \
+        deserialize_message(serialize_message(m), PolygonStamped)
+
+
+def test_stamp_parts_round_to_the_nanosecond():
+    assert cdr.stamp_parts(1.5) == (1, 500000000)
+    assert cdr.stamp_parts(0.0) == (0, 0)
+    assert cdr.stamp_parts(2.9999999999) == (3, 0)
+    sec, ns = cdr.stamp_parts(123.456789012)
+    assert sec == 123 and ns == 456789012

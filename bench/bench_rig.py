@@ -43,17 +43,28 @@ class CpuSampler(threading.Thread):
         super().__init__(daemon=True)
         self.key = key
         self.cpu, self.first_seen, self.last_seen = {}, {}, {}
+        self.series = []            # (wall clock s, {node: cpu s}) every poll
         self.stop = threading.Event()
 
     def run(self):
         while not self.stop.is_set():
+            now = {}
             for n, pid in node_pids(self.key).items():
                 c = cpu_seconds(pid)
                 if c is not None:
                     self.cpu[n] = c
+                    now[n] = c
                     self.first_seen.setdefault(n, time.monotonic())
                     self.last_seen[n] = time.monotonic()
-            self.stop.wait(0.2)
+            self.series.append((time.time(), now))
+            self.stop.wait(0.1)
+
+    def between(self, t0, t1):
+        """CPU seconds per node from wall clock t0 to t1 (the nearest polls)."""
+        def at(t):
+            return min(self.series, key=lambda s: abs(s[0] - t))[1] if self.series else {}
+        a, b = at(t0), at(t1)
+        return {n: b[n] - a[n] for n in b if n in a}
 
 
 def main():
@@ -139,6 +150,27 @@ def main():
         print('\n  latency block -> analyzer output: median %.1f ms, p90 %.1f ms, max %.1f ms '
               '(%d windows)' % (1e3 * np.median(lat), 1e3 * np.percentile(lat, 90),
                                 1e3 * lat.max(), lat.size))
+    # messages lost: every topic with a nominal rate at its expected count
+    short = []
+    for topic, nom in sorted(nominal.items()):
+        exp = n_win if topic.startswith(topics.AN) else int(round(nom * T))
+        n = s['topics'].get(topic, 0)
+        if n < exp - (1 if topic in (topics.SPEEDS, topics.ECCENTRICITY) or
+                      topic.endswith('/position') else 0):
+            short.append('%s %d of %d' % (topic, n, exp))
+    lost = '; '.join(short) if short else 'none (every topic at its expected count)'
+    print('\n  messages lost: %s' % lost)
+    if len(block_times) > 1:
+        busy = sampler.between(block_times[0] * 1e-9, block_times[-1] * 1e-9)
+        total = sum(busy.values())
+        print('\n  CPU per node while simulating (%.1f s wall, first to last waveform block):'
+              % run_wall)
+        for n in NODES:
+            if n in busy:
+                print('    %-10s %7.2f s  (%4.2f cores, %5.2f CPU-s per simulated s)'
+                      % (n, busy[n], busy[n] / run_wall, busy[n] / T))
+        print('    %-10s %7.2f s  (%4.2f cores, %5.2f CPU-s per simulated s; 1x on 2 cores '
+              'needs under 2)' % ('all', total, total / run_wall, total / T))
     print('\n  CPU per node (user+system, over the node process lifetime):')
     for n in NODES:
         if n in sampler.cpu:

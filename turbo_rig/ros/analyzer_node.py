@@ -115,6 +115,13 @@ class AnalyzerNode(Node):
                                    'film eccentricity ratio reported as contact (ERROR)',
                                    0.5, 1.0, on_set=lambda v: setattr(self, 'contact_ecc', v))
         rrd = declare(self, 'rrd', '', 'write a rerun .rrd here ("" = no file)')
+        self.bar_period = declare(
+            self, 'rerun_spectrum_period', 0.04, 'sim seconds between the spectrum bar '
+            'charts logged to rerun per probe (0 = every window; each costs ~1 ms, and 25 '
+            'per second at real time is what a screen shows); the waterfall, the '
+            'subsynchronous scalars and the topics keep every window', 0.0, 10.0,
+            on_set=lambda v: setattr(self, 'bar_period', v))
+        self._bar_t = {}
         port = declare(self, 'rerun_port', 0,
                        'serve the rerun stream on 127.0.0.1:<port> (0 = off)', 0, 65535)
         self.wait_nodes = node_list(declare(
@@ -388,8 +395,11 @@ class AnalyzerNode(Node):
             p[key + ('subsync_amplitude',)].publish(Float64(data=pr.subsync_amplitude))
             p[key + ('motion',)].publish(String(data=pr.motion))
             if self.view is not None:
+                bar = res.t_end >= self._bar_t.get(key, -np.inf) + self.bar_period - 1e-12
+                if bar:
+                    self._bar_t[key] = res.t_end
                 self.view.spectrum(res.t_end, key[0], key[1], pr.orders, pr.amplitude,
-                                   speed=res.speed)
+                                   speed=res.speed, bar=bar)
                 self.view.scalar(res.t_end, 'rig/%s/%s/subsync_ratio' % key,
                                  abs(pr.subsync_ratio))
                 self.view.scalar(res.t_end, 'rig/%s/%s/subsync_amplitude_um' % key,

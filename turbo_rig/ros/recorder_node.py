@@ -29,6 +29,9 @@ def default_bag_path():
 #: wall), or after DRAIN_MAX: what a lagging recorder had already received is kept
 DRAIN_QUIET = 0.3
 DRAIN_MAX = 2.0
+#: wall seconds to let messages queue after a pass that took some (each subscription's
+#: reader queue is KEEP_ALL or 1000 deep: at 5,000 messages/s, 5 ms is 25 messages)
+BATCH_WAIT = 0.005
 
 
 class RecorderNode(Node):
@@ -161,7 +164,10 @@ class RecorderNode(Node):
         has come for ``DRAIN_QUIET`` s (the queue delivered before the signal is written),
         or after ``DRAIN_MAX`` s.
         """
-        self.take_all()     # then spin_once: the timers and a message that woke it
+        if self.take_all() and not self.stop_requested:
+            # more are coming: let them queue up, so that each pass of the executor (a wait
+            # set over every subscription) takes tens of messages rather than one
+            time.sleep(BATCH_WAIT)
         if not self.stop_requested or self.done:
             return
         now = time.monotonic()

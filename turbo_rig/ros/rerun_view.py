@@ -211,19 +211,19 @@ class RigView:
                                      radii=[0.15]))
 
     def orbits(self, bearing, part, times, strips):
-        """Several revolutions at once: ``strips[i]`` ((n, 2) m) at sim time ``times[i]``
-        (s), in one column send (a tenth of the cost of one log call per revolution).
+        """The revolutions of one waveform block drawn together at the time of the last,
+        ``times[-1]`` (s): ``strips[i]`` ((n, 2) m) is one revolution. One log call per
+        block (at 30,000 rpm ten revolutions, which at one call each cost ten times more);
+        a P1 orbit draws as one loop, a P2 or quasi-periodic one shows its spread.
         """
         if not len(strips):
             return
-        color = self.colors.get((bearing, part), PALETTE[0])
+        self._t(times[-1])
         pts = [np.column_stack([s[:, 0] * UM, -s[:, 1] * UM]) for s in strips]    # y up
-        n = len(pts)
-        self.rec.send_columns(
-            'rig/%s/%s/orbit' % (bearing, part),
-            indexes=[rr.TimeColumn('sim_time', duration=np.asarray(times, dtype=float))],
-            columns=rr.LineStrips2D.columns(strips=pts, colors=[color] * n,
-                                            radii=[0.15] * n))
+        self.rec.log('rig/%s/%s/orbit' % (bearing, part),
+                     rr.LineStrips2D(pts, colors=[self.colors.get((bearing, part),
+                                                                  PALETTE[0])],
+                                     radii=[0.15]))
 
     def poincare(self, t, bearing, part, x, y):
         """Once-per-revolution sample (m); the last ``poincare_keep`` points are shown.
@@ -247,9 +247,10 @@ class RigView:
         self.rec.log('rig/%s/%s/poincare' % key,
                      rr.Points2D(np.array(self._poincare[key]), colors=[color], radii=[0.4]))
 
-    def spectrum(self, t, bearing, part, orders, amplitudes, speed=float('nan')):
-        """Amplitude (m) vs order -> bar chart (um); with the window's shaft ``speed``
-        (rad/s), one more waterfall row at that speed.
+    def spectrum(self, t, bearing, part, orders, amplitudes, speed=float('nan'), bar=True):
+        """Amplitude (m) vs order -> bar chart (um; ``bar=False`` leaves it out: about 1 ms
+        per chart); with the window's shaft ``speed`` (rad/s), one more waterfall row at
+        that speed.
         """
         self._t(t)
         orders = np.asarray(orders, dtype=float)
@@ -258,9 +259,12 @@ class RigView:
             width = float(np.median(np.diff(orders)))
         else:
             width = 0.01
-        self.rec.log('rig/%s/%s/spectrum' % (bearing, part),
-                     rr.BarChart(amps.astype(np.float32), abscissa=orders.astype(np.float32),
-                                 widths=np.full(len(orders), width * 0.9, dtype=np.float32)))
+        if bar:
+            self.rec.log('rig/%s/%s/spectrum' % (bearing, part),
+                         rr.BarChart(amps.astype(np.float32),
+                                     abscissa=orders.astype(np.float32),
+                                     widths=np.full(len(orders), width * 0.9,
+                                                    dtype=np.float32)))
         if not np.isfinite(speed):
             return
         row = np.interp(self.order_grid, orders, amps, left=0.0, right=0.0)

@@ -135,10 +135,16 @@ def labelled_array(msg, labels, values):
 def spectrum_array(msg, orders, amplitudes):
     """2 x n Float64MultiArray: row 0 order (x shaft speed), row 1 amplitude (m)."""
     from std_msgs.msg import MultiArrayDimension
+    import array
+
+    import numpy as np
     n = len(orders)
     msg.layout.dim = [MultiArrayDimension(label='order,amplitude[m]', size=2, stride=2 * n),
                       MultiArrayDimension(label='bins', size=n, stride=n)]
-    msg.data = [float(v) for v in orders] + [float(v) for v in amplitudes]
+    # an array('d') goes to the message without a Python float per element
+    msg.data = array.array('d', np.concatenate([np.asarray(orders, dtype=float).ravel(),
+                                                np.asarray(amplitudes, dtype=float).ravel()]
+                                               ).tobytes())
     return msg
 
 

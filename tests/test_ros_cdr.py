@@ -9,6 +9,7 @@ import pytest
 
 pytest.importorskip('rclpy')
 from geometry_msgs.msg import Point32, PointStamped, PolygonStamped  # noqa: E402
+from std_msgs.msg import Float64, String  # noqa: E402
 from rclpy.serialization import deserialize_message, serialize_message  # noqa: E402
 
 from turbo_rig.ros import cdr  # noqa: E402
@@ -60,3 +61,49 @@ def test_stamp_parts_round_to_the_nanosecond():
     assert cdr.stamp_parts(2.9999999999) == (3, 0)
     sec, ns = cdr.stamp_parts(123.456789012)
     assert sec == 123 and ns == 456789012
+
+
+@pytest.mark.parametrize('value', [0.0, -1.5e-7, 12345.678, float('inf')])
+def test_float64_bytes(value):
+    assert cdr.float64(value) == serialize_message(Float64(data=value))
+    assert deserialize_message(cdr.float64(value), Float64).data == value
+
+
+@pytest.mark.parametrize('text', ['', 'P1', 'quasi-periodic', 'period 2 \u00b5'])
+def test_string_bytes(text):
+    b = cdr.string(text)
+    a = serialize_message(String(data=text))
+    n = len(b)
+    assert a[:n] == b and len(a) - n < 4        # rclpy pads the end to 4 bytes
+    assert deserialize_message(b, String).data == text
+
+
+@pytest.mark.parametrize('frame', FRAMES)
+@pytest.mark.parametrize('n', [0, 1, 3])
+def test_cdr_length_of_struct_sequences(frame, n):
+    """The recorder's exact length (``msgdefs.cdr_length``) with its shortcut for sequences
+    of one-size structs (Point32[], Point[] after a bool, ColorRGBA[]), against rosbags'
+    independent serialiser.
+    """
+    from geometry_msgs.msg import Point
+    from rosbags.typesys import Stores, get_typestore
+    from std_msgs.msg import ColorRGBA
+    from visualization_msgs.msg import Marker
+
+    from turbo_rig.ros import msgdefs
+    ts = get_typestore(Stores.ROS2_JAZZY)
+    m = Marker()
+    m.header.frame_id = frame
+    m.ns = frame[::-1] + 'x'
+    m.frame_locked = True
+    m.points = [Point(x=float(i), y=2.0, z=3.0) for i in range(n)]
+    m.colors = [ColorRGBA(r=1.0, g=0.5, b=0.0, a=1.0) for _ in range(n)]
+    m.text = 'ab'[:n]
+    pg = PolygonStamped()
+    pg.header.frame_id = frame
+    pg.polygon.points = [Point32(x=1.0, y=2.0, z=0.0) for _ in range(n)]
+    for msg, name in ((m, 'visualization_msgs/msg/Marker'),
+                      (pg, 'geometry_msgs/msg/PolygonStamped')):
+        raw = serialize_message(msg)
+        ref = ts.serialize_cdr(ts.deserialize_cdr(raw, name), name)
+        assert msgdefs.cdr_length(name, raw) == len(ref)

@@ -25,7 +25,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64, Float64MultiArray, String
 
-from turbo_rig.ros import topics
+from turbo_rig.ros import cdr, topics
 from turbo_rig.ros.common import (declare, flush_publishers, node_list, resolve_config, run,
                                   set_sim_time, wait_matched)
 
@@ -382,18 +382,20 @@ class AnalyzerNode(Node):
         self.pub_diag.publish(arr)
 
     def _publish_window(self, res):
-        self.pub_speed.publish(Float64(data=res.speed))
+        self.pub_speed.publish(cdr.float64(res.speed))
         for key, pr in res.probes.items():
             p = self._pubs
             p[key + ('spectrum',)].publish(topics.spectrum_array(
                 Float64MultiArray(), pr.orders, pr.amplitude))
             p[key + ('full_spectrum',)].publish(topics.spectrum_array(
                 Float64MultiArray(), pr.full_orders, pr.full_amplitude))
-            p[key + ('sync_amplitude',)].publish(Float64(data=pr.sync_amplitude))
-            p[key + ('sync_phase',)].publish(Float64(data=pr.sync_phase))
-            p[key + ('subsync_ratio',)].publish(Float64(data=pr.subsync_ratio))
-            p[key + ('subsync_amplitude',)].publish(Float64(data=pr.subsync_amplitude))
-            p[key + ('motion',)].publish(String(data=pr.motion))
+            # scalars as CDR bytes (turbo_rig.ros.cdr): 1,800 messages per simulated
+            # second at 30,000 rpm, half the cost of message objects
+            p[key + ('sync_amplitude',)].publish(cdr.float64(pr.sync_amplitude))
+            p[key + ('sync_phase',)].publish(cdr.float64(pr.sync_phase))
+            p[key + ('subsync_ratio',)].publish(cdr.float64(pr.subsync_ratio))
+            p[key + ('subsync_amplitude',)].publish(cdr.float64(pr.subsync_amplitude))
+            p[key + ('motion',)].publish(cdr.string(pr.motion))
             if self.view is not None:
                 bar = res.t_end >= self._bar_t.get(key, -np.inf) + self.bar_period - 1e-12
                 if bar:

@@ -48,3 +48,14 @@ def polygon_stamped(sec, nanosec, frame_id, xy):
     pts = np.zeros((xy.shape[0], 3), dtype='<f4')
     pts[:, :2] = xy
     return buf + pts.tobytes()
+
+
+def float64(value):
+    """std_msgs/Float64."""
+    return _ENCAPSULATION + struct.pack('<d', value)
+
+
+def string(text):
+    """std_msgs/String."""
+    data = text.encode('utf-8') + b'\x00'
+    return _ENCAPSULATION + struct.pack('<I', len(data)) + data

@@ -171,6 +171,28 @@ _SIZES = {
 }
 
 
+def _uniform_struct(t):
+    """``(size, align)`` of a message type made only of basic fields of one size (a
+    ``Point32`` is 3 x float32: 12, 4), whose elements in a sequence follow each other
+    without padding; None for any other type.
+    """
+    from rosidl_parser import definition as d
+    if not isinstance(t, d.NamespacedType):
+        return None
+    try:
+        cls = message_class('%s/%s' % (t.namespaces[0], t.name))
+    except ValueError:
+        return None
+    slots = list(cls.SLOT_TYPES)
+    if not slots or not all(isinstance(s, d.BasicType) for s in slots):
+        return None
+    sizes = {_SIZES[s.typename] for s in slots}
+    if len(sizes) != 1:
+        return None
+    size = sizes.pop()
+    return size * len(slots), min(size, 8)
+
+
 def _slot_walker(t):
     """Return ``f(buf, pos) -> pos`` skipping one value of rosidl type ``t``."""
     from rosidl_parser import definition as d
@@ -222,6 +244,19 @@ def _slot_walker(t):
                     pos += n * esize
                 return pos
             return basic_seq
+        fixed = _uniform_struct(vt)
+        if fixed is not None:       # e.g. Point32[]: n elements of one size, no padding
+            size, align = fixed
+
+            def struct_seq(buf, pos, size=size, align=align):
+                pos += (-pos) % 4
+                (n,) = struct.unpack_from('<I', buf, 4 + pos)
+                pos += 4
+                if n:
+                    pos += (-pos) % align
+                    pos += n * size
+                return pos
+            return struct_seq
         elem = _slot_walker(vt)
 
         def seq(buf, pos):

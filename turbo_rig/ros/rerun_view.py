@@ -219,10 +219,13 @@ class RigView:
         if not len(strips):
             return
         self._t(times[-1])
-        pts = [np.column_stack([s[:, 0] * UM, -s[:, 1] * UM]) for s in strips]    # y up
+        # consecutive revolutions share their end points: one polyline draws them all (one
+        # strip converts several times faster than ten)
+        xy = np.concatenate([strips[0]] + [s[1:] for s in strips[1:]])
+        pts = np.column_stack([xy[:, 0] * UM, -xy[:, 1] * UM])      # y up
         self.rec.log('rig/%s/%s/orbit' % (bearing, part),
-                     rr.LineStrips2D(pts, colors=[self.colors.get((bearing, part),
-                                                                  PALETTE[0])],
+                     rr.LineStrips2D([pts], colors=[self.colors.get((bearing, part),
+                                                                    PALETTE[0])],
                                      radii=[0.15]))
 
     def poincare(self, t, bearing, part, x, y):
@@ -255,11 +258,10 @@ class RigView:
         self._t(t)
         orders = np.asarray(orders, dtype=float)
         amps = np.asarray(amplitudes, dtype=float) * UM
-        if len(orders) > 1:
-            width = float(np.median(np.diff(orders)))
-        else:
-            width = 0.01
         if bar:
+            # the bins are uniform in order: their spacing without a median over all
+            width = float(orders[-1] - orders[0]) / (len(orders) - 1) if len(orders) > 1 \
+                else 0.01
             self.rec.log('rig/%s/%s/spectrum' % (bearing, part),
                          rr.BarChart(amps.astype(np.float32),
                                      abscissa=orders.astype(np.float32),

@@ -428,6 +428,10 @@ class SimulatorNode(Node):
                 res = c.step(t1, speed1, feed1)
                 self.stats['wall_integrate'] += time.monotonic() - w
                 self.stats['chunks'] += 1
+                if res.status == 0:
+                    # /clock first: the sweep's answer (the next chunk's setpoint) travels
+                    # while this chunk's data is published, instead of after it
+                    self._publish_clock(c.t)
                 self._publish(res)
                 if self.stats['chunks'] == 1:
                     self.get_logger().info('first chunk done: %.3f s of sim time in %.2f s'
@@ -435,7 +439,6 @@ class SimulatorNode(Node):
                 if res.status != 0:
                     self._report_stop(res)
                     break
-                self._publish_clock(c.t)
                 now = time.monotonic()
                 elapsed = now - wall0
                 self.stats['rtf'] = (c.t - sim0) / elapsed if elapsed > 0 else float('inf')

@@ -27,7 +27,8 @@ turbo_rig_simulator:
     # however the nodes are started (turbo-rig rig, ros2 run, ros2 launch)
     wait_nodes: turbo_rig_analyzer,turbo_rig_recorder,turbo_rig_sweep
     method: bdf                           # config | rodas5p | rodas4 | bdf (fastest here)
-    rtol: 1.0e-7                          # BDF at 1e-7 ~ Rodas5P at 1e-6 in strobe accuracy
+    rtol: 5.0e-7                          # BDF: strobe error ~4e-6 of C_i + C_o, within 1e-5
+                                          # (bench/bench_integrator.py: 5.8e-6 at 7e-7)
     atol: 1.0e-9
 
 turbo_rig_analyzer:

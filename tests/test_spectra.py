@@ -215,3 +215,141 @@ def test_remove_orders_equals_least_squares():
                 ref = x - b @ np.linalg.lstsq(b, x, rcond=None)[0]
                 assert np.abs(remove_orders(x, 1.0, omega, orders) - ref).max() < 1e-12
         assert np.abs(remove_orders(tones, 1.0, omega)).max() < 1e-12
+
+
+# ----------------------------------------------------------------- compiled kernels
+# Reference: tests/analysis_reference.py (the previous numpy/scipy implementations).
+
+def _reference():
+    import os
+    import sys
+    sys.path.insert(0, os.path.dirname(__file__))
+    import analysis_reference
+    return analysis_reference
+
+
+def test_compiled_dtft_and_phasor_equal_the_numpy_recurrence():
+    """_dtft_nb and _phasor_nb run the same blocked recurrence as the numpy _dtft/_phasor
+    with another summation order: equal to 1e-13 of sum |wx| (each has an error of about
+    block length x rounding, 256 x 1.1e-16, whatever the CPU's libm and SIMD).
+    """
+    rng = np.random.default_rng(11)
+    for n in (1, 2, 7, 255, 256, 257, 1283, 4096):
+        for wx in (rng.normal(size=n), rng.normal(size=n) + 1j * rng.normal(size=n)):
+            dphis = rng.uniform(-np.pi, np.pi, 8)
+            scale = np.sum(np.abs(wx))
+            for d in dphis:
+                assert abs(sp._dtft_nb(wx, d) - sp._dtft(wx, d)) < 1e-13 * scale
+            many = sp._dtft_many_nb(wx, dphis)
+            assert np.all(many == np.array([sp._dtft_nb(wx, d) for d in dphis]))
+        assert np.abs(sp._phasor_nb(0.37, n) - sp._phasor(0.37, n)).max() < 1e-13
+    assert sp._phasor_nb(0.1, 0).size == 0
+
+
+def test_compiled_brent_is_scipys_bounded_minimiser():
+    """On the same (compiled) objective, _refine_nb takes exactly scipy's bounded Brent steps
+    (scipy.optimize.minimize_scalar(method='bounded')): the same final point, bit for bit.
+    """
+    from scipy.optimize import minimize_scalar
+    rng = np.random.default_rng(12)
+    n, fs = 1283, 20000.0
+    t = np.arange(n) / fs
+    w = sp.make_window('hann', n)
+    for _ in range(20):
+        f0 = rng.uniform(20, 400)
+        z = np.exp(2j * np.pi * f0 * t) + 0.3 * np.exp(2j * np.pi * rng.uniform(-400, 0) * t)
+        wx = w * (z + 1e-3 * (rng.normal(size=n) + 1j * rng.normal(size=n)))
+        guess = f0 + rng.uniform(-0.5, 0.5) * fs / n
+        hw = 1.5 * fs / (2 * n)
+        xatol = 1e-6 * fs / n
+        res = minimize_scalar(lambda f: -abs(sp._dtft_nb(wx, 2.0 * np.pi * f / fs)),
+                              bounds=(guess - hw, guess + hw), method='bounded',
+                              options={'xatol': xatol})
+        assert sp._refine_nb(wx, fs, guess - hw, guess + hw, xatol, 500) == res.x
+
+
+def test_refine_peak_and_tone_equal_the_scipy_numpy_reference():
+    """refine_peak (compiled Brent and DTFT) against the previous scipy/numpy version: the
+    frequency within the minimiser's own tolerance (4 (sqrt(eps) f + 4/3 xatol): its steps
+    on objectives that differ by rounding may stop anywhere within it), the amplitude to
+    1e-9 (flat at the peak); tone to 1e-13 of the record.
+    """
+    ref = _reference()
+    rng = np.random.default_rng(13)
+    for n, fs in ((1283, 20000.0), (32, 1.0), (4096, 32000.0)):
+        t = np.arange(n) / fs
+        for real in (True, False):
+            f0 = rng.uniform(0.05, 0.3) * fs
+            x = 0.7 * np.cos(2 * np.pi * f0 * t + 0.3) if real else \
+                0.7 * np.exp(2j * np.pi * f0 * t + 0.3j)
+            x = x + 1e-3 * rng.normal(size=n)
+            guess = f0 + 0.4 * fs / n
+            a = sp.refine_peak(x, fs, guess, omega=2.0)
+            b = ref.refine_peak(x, fs, guess, omega=2.0)
+            xatol = 1e-6 * fs / n
+            assert a.freq == pytest.approx(b.freq, abs=4 * (1.5e-8 * f0 + 4 * xatol / 3))
+            assert a.amplitude == pytest.approx(b.amplitude, rel=1e-9)
+            if n > 32:          # (32 samples: leakage from the other lines)
+                assert a.amplitude == pytest.approx(0.7, rel=2e-3)
+            assert a.order == 2.0 * np.pi * a.freq / 2.0
+            c1, c2 = sp.tone(x, fs, f0), ref.tone(x, fs, f0)
+            assert abs(c1 - c2) < 1e-13 * np.sum(np.abs(x))
+
+
+def test_remove_orders_many_equals_remove_orders_row_by_row():
+    """One fit for several records of the same length, rate and speed equals the fit of
+    each to rounding (1e-12 of the records, which are O(1)), real and complex, and the
+    previous implementation (numpy phasor, SVD condition number) as well.
+    """
+    ref = _reference()
+    rng = np.random.default_rng(14)
+    for n, revs in ((1283, 32.0), (4100, 64.06), (50, 1.2), (12, 0.5)):
+        omega = 2 * np.pi * revs / n
+        k = np.arange(n)
+        z = np.array([a * np.exp(1j * omega * k + a) + 0.1 * np.exp(0.41j * omega * k) +
+                      0.2 * a + 1e-3 * rng.normal(size=n) for a in (0.3, 0.5, 1.1)])
+        for x in (z, z.real):
+            many = sp.remove_orders_many(x, 1.0, omega)
+            for row, got in zip(x, many):
+                assert np.abs(sp.remove_orders(row, 1.0, omega) - got).max() < 1e-12
+                assert np.abs(ref.remove_orders(row, 1.0, omega) - got).max() < 1e-12
+
+
+def test_well_conditioned_agrees_with_the_condition_number():
+    rng = np.random.default_rng(15)
+    for scale in (0.0, 1e-3, 0.3, 0.9, 1.0):
+        a = np.eye(5) * 100 + scale * 100 * rng.normal(size=(5, 5))
+        g = a.T @ a
+        assert sp._well_conditioned(g) == (np.linalg.cond(g) < 1e8)
+    g = np.ones((5, 5))                     # singular: repeated columns
+    assert not sp._well_conditioned(g)
+
+
+def test_peak_picking_and_spectra_equal_the_previous_code():
+    """subsynchronous_peaks without refinement and fit (bin values only) and the spectra
+    are bit for bit the previous code's: the picking rules were only moved (pick_peaks,
+    peak_band, _median) and fftshift became a cached gather.
+    """
+    ref = _reference()
+    rng = np.random.default_rng(16)
+    n = 1283
+    k = np.arange(n)
+    om = 2 * np.pi * 32 / n
+    for trial in range(12):
+        z = np.exp(1j * om * k) + sum(rng.uniform(0.01, 0.3) * np.exp(
+            1j * rng.uniform(-1, 1) * om * k) for _ in range(4)) + \
+            1e-4 * (rng.normal(size=n) + 1j * rng.normal(size=n))
+        for x in (z, z.real):
+            for kw in (dict(n_peaks=3, min_rel=0.1), dict(n_peaks=1, min_rel=0.0),
+                       dict(n_peaks=5, min_rel=0.0, pad=4, min_order=0.0, guard_1x=0.0)):
+                a = sp.subsynchronous_peaks(x, 1.0, om, refine=False, remove=(), **kw)
+                b = ref.subsynchronous_peaks(x, 1.0, om, refine=False, remove=(), **kw)
+                assert a == b
+            s1, s2 = sp.amplitude_spectrum(x, 1.0, om, pad=2), \
+                ref.amplitude_spectrum(x, 1.0, om, pad=2)
+            assert np.array_equal(s1.coef, s2.coef) and np.array_equal(s1.freq, s2.freq)
+    for m in range(1, 40):
+        a = rng.integers(0, 5, m).astype(float)
+        assert sp._median(a) == float(np.median(a))
+        a = rng.normal(size=m)
+        assert sp._median(a) == float(np.median(a))

@@ -20,11 +20,12 @@ orbit of radius r reads r at +1x and 0 at -1x; an ellipse ``x = a*cos, y = b*sin
 (a+b)/2 at +1x and (a-b)/2 at -1x.
 """
 import functools
+import math
 from dataclasses import dataclass
 from typing import Optional
 
+import numba as nb
 import numpy as np
-from scipy.optimize import minimize_scalar
 from scipy.signal import get_window
 
 #: half width of the window's main lobe in bins (used to guard DC and 1x neighbourhoods)
@@ -158,8 +159,9 @@ def amplitude_spectrum(x, fs, omega=None, window='hann', pad=1, detrend='mean'):
     s = np.sum(w)
     df = fs / nfft
     if np.iscomplexobj(x):
-        c = np.fft.fftshift(np.fft.fft(xw, nfft)) / s
-        f = np.fft.fftshift(np.fft.fftfreq(nfft, 1.0 / fs))
+        f, shift = _full_grid(nfft, float(fs))
+        c = np.fft.fft(xw, nfft)[shift] / s         # fftshift by a cached gather
+        f = f.copy()
         full = True
     else:
         c = np.fft.rfft(xw, nfft) / s
@@ -171,6 +173,18 @@ def amplitude_spectrum(x, fs, omega=None, window='hann', pad=1, detrend='mean'):
     order = None if omega is None else f * 2.0 * np.pi / omega
     return Spectrum(freq=f, order=order, amp=np.abs(c), coef=c, full=full,
                     window=_wname(window), df=df)
+
+
+@functools.lru_cache(maxsize=64)
+def _full_grid(nfft, fs):
+    """Shifted frequencies of an nfft-point DFT at fs and the unshifted index of each
+    (``fftshift(fftfreq(nfft, 1/fs))``, ``fftshift(arange(nfft))``), read-only.
+    """
+    f = np.fft.fftshift(np.fft.fftfreq(nfft, 1.0 / fs))
+    shift = np.fft.fftshift(np.arange(nfft))
+    f.setflags(write=False)
+    shift.setflags(write=False)
+    return f, shift
 
 
 def full_spectrum(x, y, fs, omega=None, window='hann', pad=1, detrend='mean'):
@@ -188,7 +202,7 @@ def tone(x, fs, freq, window='hann', detrend='mean'):
     """
     x = _prepare(x, detrend)
     w = make_window(window, x.size)
-    d = _dtft(w * x, 2.0 * np.pi * freq / fs) / np.sum(w)
+    d = _dtft_nb(w * x, 2.0 * np.pi * freq / fs) / np.sum(w)
     return complex(d if np.iscomplexobj(x) else 2.0 * d)
 
 
@@ -206,14 +220,150 @@ def _phasor(dphi, n):
     base[0] = 1.0
     base[1:] = np.exp(-1j * dphi)
     np.cumprod(base, out=base)
-    nb = -(-n // b)
-    blocks = np.exp(-1j * dphi * b * np.arange(nb))
+    nblk = -(-n // b)
+    blocks = np.exp(-1j * dphi * b * np.arange(nblk))
     return (blocks[:, None] * base[None, :]).ravel()[:n]
 
 
 def _dtft(wx, dphi):
-    """``sum_k wx[k] exp(-1j dphi k)`` (``dphi`` in radians per sample)."""
+    """``sum_k wx[k] exp(-1j dphi k)`` (``dphi`` in radians per sample), numpy: the
+    reference of the compiled :func:`_dtft_nb`.
+    """
     return np.dot(wx, _phasor(dphi, wx.size))
+
+
+@nb.njit(cache=True)
+def _dtft_nb(wx, dphi):
+    """``sum_k wx[k] exp(-1j dphi k)``, compiled: the same blocked recurrence as
+    :func:`_phasor` (exact phasors every :data:`_PHASOR_BLOCK` samples, powers of
+    ``exp(-1j dphi)`` in between, two interleaved streams stepping by its square), summed
+    per block. Equal to :func:`_dtft` to rounding (a few 1e-15 of ``sum |wx|`` measured at
+    1280 samples; the recurrence's error grows like the block length), 7x faster.
+    """
+    n = wx.size
+    r = complex(math.cos(dphi), -math.sin(dphi))
+    r2 = r * r
+    total = 0j
+    for j0 in range(0, n, _PHASOR_BLOCK):
+        a = dphi * j0
+        p0 = complex(math.cos(a), -math.sin(a))
+        p1 = p0 * r
+        s0 = 0j
+        s1 = 0j
+        j1 = min(j0 + _PHASOR_BLOCK, n)
+        k = j0
+        while k + 1 < j1:
+            s0 += wx[k] * p0
+            s1 += wx[k + 1] * p1
+            p0 *= r2
+            p1 *= r2
+            k += 2
+        if k < j1:
+            s0 += wx[k] * p0
+        total += s0 + s1
+    return total
+
+
+@nb.njit(cache=True)
+def _dtft_many_nb(wx, dphis):
+    """:func:`_dtft_nb` at each of ``dphis``."""
+    out = np.empty(dphis.size, np.complex128)
+    for i in range(dphis.size):
+        out[i] = _dtft_nb(wx, dphis[i])
+    return out
+
+
+@nb.njit(cache=True)
+def _neg_abs_dtft(wx, f, fs):
+    """The objective of :func:`refine_peak`: ``-|DTFT(wx)|`` at f (fs: samples per unit)."""
+    return -abs(_dtft_nb(wx, 2.0 * np.pi * f / fs))
+
+
+@nb.njit(cache=True)
+def _refine_nb(wx, fs, x1, x2, xatol, maxiter):
+    """Frequency in [x1, x2] maximising ``|DTFT(wx)|``: scipy's bounded Brent minimiser
+    (``minimize_scalar(method='bounded')``, ``scipy.optimize._optimize.
+    _minimize_scalar_bounded`` of scipy 1.17, the same steps and stopping rule) on
+    ``-|_dtft_nb(wx, 2 pi f / fs)|``, compiled with its objective: a few evaluations of
+    3 us instead of scipy's Python loop around numpy DTFTs of 25 us.
+    """
+    sqrt_eps = math.sqrt(2.2e-16)
+    golden_mean = 0.5 * (3.0 - math.sqrt(5.0))
+    a, b = x1, x2
+    fulc = a + golden_mean * (b - a)
+    nfc, xf = fulc, fulc
+    rat = e = 0.0
+    x = xf
+    fx = _neg_abs_dtft(wx, x, fs)
+    num = 1
+    ffulc = fnfc = fx
+    xm = 0.5 * (a + b)
+    tol1 = sqrt_eps * abs(xf) + xatol / 3.0
+    tol2 = 2.0 * tol1
+    while abs(xf - xm) > (tol2 - 0.5 * (b - a)):
+        golden = True
+        if abs(e) > tol1:                   # parabolic fit
+            golden = False
+            r = (xf - nfc) * (fx - ffulc)
+            q = (xf - fulc) * (fx - fnfc)
+            p = (xf - fulc) * q - (xf - nfc) * r
+            q = 2.0 * (q - r)
+            if q > 0.0:
+                p = -p
+            q = abs(q)
+            r = e
+            e = rat
+            if (abs(p) < abs(0.5 * q * r)) and (p > q * (a - xf)) and (p < q * (b - xf)):
+                rat = (p + 0.0) / q
+                x = xf + rat
+                if ((x - a) < tol2) or ((b - x) < tol2):
+                    si = np.sign(xm - xf) + ((xm - xf) == 0)
+                    rat = tol1 * si
+            else:
+                golden = True
+        if golden:                          # golden-section step
+            if xf >= xm:
+                e = a - xf
+            else:
+                e = b - xf
+            rat = golden_mean * e
+        si = np.sign(rat) + (rat == 0)
+        x = xf + si * max(abs(rat), tol1)
+        fu = _neg_abs_dtft(wx, x, fs)
+        num += 1
+        if fu <= fx:
+            if x >= xf:
+                a = xf
+            else:
+                b = xf
+            fulc, ffulc = nfc, fnfc
+            nfc, fnfc = xf, fx
+            xf, fx = x, fu
+        else:
+            if x < xf:
+                a = x
+            else:
+                b = x
+            if (fu <= fnfc) or (nfc == xf):
+                fulc, ffulc = nfc, fnfc
+                nfc, fnfc = x, fu
+            elif (fu <= ffulc) or (fulc == xf) or (fulc == nfc):
+                fulc, ffulc = x, fu
+        xm = 0.5 * (a + b)
+        tol1 = sqrt_eps * abs(xf) + xatol / 3.0
+        tol2 = 2.0 * tol1
+        if num >= maxiter:
+            break
+    return xf
+
+
+def _refine_windowed(wx, wsum, real, fs, freq_guess, hw, n, omega):
+    """:func:`refine_peak` on the windowed record ``wx`` (window sum ``wsum``)."""
+    f = float(_refine_nb(wx, float(fs), freq_guess - hw, freq_guess + hw, 1e-6 * fs / n, 500))
+    d = _dtft_nb(wx, 2.0 * np.pi * f / fs) / wsum
+    c = complex(2.0 * d if real else d)
+    order = float('nan') if omega is None else 2.0 * np.pi * f / omega
+    return Peak(order=order, freq=f, amplitude=abs(c), phase=float(np.angle(c)), snr=np.nan)
 
 
 def refine_peak(x, fs, freq_guess, window='hann', half_width=None, omega=None,
@@ -221,21 +371,83 @@ def refine_peak(x, fs, freq_guess, window='hann', half_width=None, omega=None,
     """
     Refine a spectral peak near ``freq_guess`` by maximising the windowed DTFT.
 
-    Searches ``freq_guess +- half_width`` (default one bin, fs/n). Removes the scalloping
-    loss: returns a :class:`Peak` whose amplitude and frequency are those of the tone (up to
-    leakage from other components).
+    Searches ``freq_guess +- half_width`` (default one bin, fs/n) with scipy's bounded
+    Brent method (compiled with its objective, :func:`_refine_nb`; frequency tolerance
+    1e-6 of a bin). Removes the scalloping loss: returns a :class:`Peak` whose amplitude and
+    frequency are those of the tone (up to leakage from other components).
     """
     x = _prepare(x, detrend)
     n = x.size
     hw = fs / n if half_width is None else half_width
-    wx = make_window(window, n) * x            # the window applied once for every trial f
-    obj = lambda f: -abs(_dtft(wx, 2.0 * np.pi * f / fs))  # noqa: E731
-    res = minimize_scalar(obj, bounds=(freq_guess - hw, freq_guess + hw), method='bounded',
-                          options={'xatol': 1e-6 * fs / n})
-    f = float(res.x)
-    c = tone(x, fs, f, window, detrend='none')
-    order = float('nan') if omega is None else 2.0 * np.pi * f / omega
-    return Peak(order=order, freq=f, amplitude=abs(c), phase=float(np.angle(c)), snr=np.nan)
+    w = make_window(window, n)
+    wx = w * x                                 # the window applied once for every trial f
+    return _refine_windowed(wx, np.sum(w), not np.iscomplexobj(x), fs, freq_guess, hw, n,
+                            omega)
+
+
+@nb.njit(cache=True)
+def _phasor_nb(dphi, n):
+    """:func:`_phasor` compiled (the same blocks and recurrence; equal to rounding)."""
+    out = np.empty(n, np.complex128)
+    if n == 0:
+        return out
+    b = min(_PHASOR_BLOCK, n)
+    r = complex(math.cos(dphi), -math.sin(dphi))
+    base = np.empty(b, np.complex128)
+    base[0] = 1.0
+    for k in range(1, b):
+        base[k] = base[k - 1] * r
+    for j in range((n + b - 1) // b):
+        a = dphi * b * j
+        p = complex(math.cos(a), -math.sin(a))
+        for k in range(min(b, n - j * b)):
+            out[j * b + k] = p * base[k]
+    return out
+
+
+def _order_design(n, fs, omega, orders, complex_):
+    """Design matrix of :func:`remove_orders`: the mean and the tones at ``orders``."""
+    b = np.empty((n, 1 + 2 * len(orders)), complex if complex_ else float)
+    b[:, 0] = 1.0
+    for i, q in enumerate(orders):
+        e = _phasor_nb(-q * omega / fs, n)            # exp(1j q omega t)
+        if complex_:
+            b[:, 1 + 2 * i] = e
+            b[:, 2 + 2 * i] = e.conj()
+        else:
+            b[:, 1 + 2 * i] = e.real
+            b[:, 2 + 2 * i] = e.imag
+    return b
+
+
+def _well_conditioned(g, limit=1e8):
+    """``np.linalg.cond(g) < limit`` for a Hermitian positive semi-definite ``g``, without
+    its SVD where Gershgorin's circles already bound the condition number below limit / 100
+    (the SVD's own rounding could not bring it to the limit), as for the nearly orthogonal
+    tone columns of :func:`remove_orders`; the SVD otherwise.
+    """
+    d = np.abs(np.diag(g))
+    off = np.sum(np.abs(g), axis=1) - d
+    lo, hi = np.min(d - off), np.max(d + off)
+    if lo > 0 and hi < 1e-2 * limit * lo:
+        return True
+    return bool(np.linalg.cond(g) < limit)
+
+
+def _order_fit(b, rhs):
+    """Least-squares coefficients of the columns of ``b`` for the column(s) ``rhs``."""
+    coef = None
+    if b.shape[0] >= 4 * b.shape[1]:
+        # normal equations: the tone columns of a record of several periods are nearly
+        # orthogonal (condition number of b near 1), so this equals lstsq to rounding at a
+        # fraction of its cost; lstsq where the record is short or the columns repeat
+        bh = b.conj().T
+        g = bh @ b
+        if _well_conditioned(g):
+            coef = np.linalg.solve(g, bh @ rhs)
+    if coef is None:
+        coef = np.linalg.lstsq(b, rhs, rcond=None)[0]
+    return coef
 
 
 def remove_orders(x, fs, omega, orders=(1.0, 2.0)):
@@ -246,24 +458,95 @@ def remove_orders(x, fs, omega, orders=(1.0, 2.0)):
     order. Returns the residual (same shape and type as x).
     """
     x = np.asarray(x)
-    n = x.size
-    cols = [np.ones(n)]
-    for q in orders:
-        e = _phasor(-q * omega / fs, n)            # exp(1j q omega t)
-        cols += [e, e.conj()] if np.iscomplexobj(x) else [e.real, e.imag]
-    b = np.stack(cols, axis=1)
-    coef = None
-    if n >= 4 * b.shape[1]:
-        # normal equations: the tone columns of a record of several periods are nearly
-        # orthogonal (condition number of b near 1), so this equals lstsq to rounding at a
-        # fraction of its cost; lstsq where the record is short or the columns repeat
-        bh = b.conj().T
-        g = bh @ b
-        if np.linalg.cond(g) < 1e8:
-            coef = np.linalg.solve(g, bh @ x)
-    if coef is None:
-        coef = np.linalg.lstsq(b, x, rcond=None)[0]
-    return x - b @ coef
+    b = _order_design(x.size, fs, omega, orders, np.iscomplexobj(x))
+    return x - b @ _order_fit(b, x)
+
+
+def remove_orders_many(x, fs, omega, orders=(1.0, 2.0)):
+    """
+    :func:`remove_orders` of every row of ``x`` (m, n): records of the same length, rate and
+    shaft speed share the design matrix and its normal equations (one solve with m right-hand
+    sides). Equal to :func:`remove_orders` row by row to rounding.
+    """
+    x = np.asarray(x)
+    b = _order_design(x.shape[1], fs, omega, orders, np.iscomplexobj(x))
+    return x - (b @ _order_fit(b, x.T)).T
+
+
+def peak_lobe(window, fs, n, omega):
+    """Main-lobe half width (orders) of an ``n``-sample window at shaft speed ``omega``."""
+    return LOBE_HALF_WIDTH.get(_wname(window), 3) * (fs / n) * 2.0 * np.pi / omega
+
+
+def peak_band(order, lobe, min_order=0.02, guard_1x=0.03, max_order=1.0):
+    """
+    Bins searched by :func:`pick_peaks`: (slice of ``order`` holding them and their
+    neighbours, mask of the searched bins within it), or None if there is none.
+
+    The searched bins are those with ``lo < |order| < hi``, lo = max(min_order, lobe),
+    hi = max_order - max(guard_1x, lobe); the slice spans them plus one bin either side.
+    """
+    lo = max(min_order, lobe)
+    hi = max_order - max(guard_1x, lobe)
+    ao = np.abs(order)
+    idx = np.flatnonzero((ao > lo) & (ao < hi))
+    if idx.size == 0:
+        return None
+    band = slice(max(int(idx[0]) - 1, 0), min(int(idx[-1]) + 2, order.size))
+    inside = np.zeros(band.stop - band.start, bool)
+    inside[idx - band.start] = True
+    return band, inside
+
+
+def pick_peaks(a, order, lobe, n_peaks=3, min_rel=0.1, min_order=0.02, guard_1x=0.03,
+               max_order=1.0, band=None):
+    """
+    Bins of the subsynchronous peaks of an amplitude spectrum ``a`` at ``order``, largest
+    first, and the band's median amplitude (the rules of :func:`subsynchronous_peaks`).
+
+    Local maxima among the searched bins (:func:`peak_band`), largest first, each at least
+    two main-lobe half widths ``lobe`` from every larger one kept, at least ``min_rel`` times
+    the largest, at most ``n_peaks``. ``band``: :func:`peak_band` of the same orders, given
+    when ``a`` holds only its slice (``a[band[0]]``, the live analyzer's shortcut).
+    Returns (list of bin indices into ``order``, floor); ([], None) without a candidate.
+    """
+    full = band is None
+    if full:
+        band = peak_band(order, lobe, min_order, guard_1x, max_order)
+        if band is None:
+            return [], None
+    sl, inside = band
+    ab = a[sl] if full else a
+    # the slice's first and last bins are not searched (or the spectrum's ends, never
+    # local maxima): the comparisons with both neighbours cover every searched bin
+    locmax = np.zeros(ab.size, bool)
+    locmax[1:-1] = (ab[1:-1] >= ab[:-2]) & (ab[1:-1] >= ab[2:])
+    cand = np.flatnonzero(inside & locmax)
+    if cand.size == 0:
+        return [], None
+    floor = _median(ab[inside])
+    cand = cand[np.argsort(ab[cand])[::-1]]
+    ac = ab[cand].tolist()
+    oc = order[cand + sl.start].tolist()
+    thr = min_rel * ac[0]
+    chosen, kept = [], []
+    for k, ak, o in zip(cand.tolist(), ac, oc):
+        # descending amplitudes: the largest is kept, then up to n_peaks down to thr
+        if chosen and (len(chosen) >= n_peaks or ak < thr):
+            break
+        if all(abs(o - q) > 2 * lobe for q in kept):
+            chosen.append(k + sl.start)
+            kept.append(o)
+    return chosen, floor
+
+
+def _median(a):
+    """``float(np.median(a))`` of a 1-D array, without its overhead (the same operations:
+    the middle element, or the mean of the two middle ones, of the sorted values).
+    """
+    s = np.sort(a)
+    h = s.size // 2
+    return float(s[h]) if s.size % 2 else float((s[h - 1] + s[h]) / 2.0)
 
 
 def subsynchronous_peaks(x, fs, omega, n_peaks=3, min_rel=0.1, window='hann', pad=2,
@@ -284,25 +567,9 @@ def subsynchronous_peaks(x, fs, omega, n_peaks=3, min_rel=0.1, window='hann', pa
     if remove:
         x = remove_orders(x, fs, omega, remove)
     spec = amplitude_spectrum(x, fs, omega, window, pad, 'none')
-    n = x.size
-    lobe = LOBE_HALF_WIDTH.get(spec.window, 3) * (fs / n) * 2.0 * np.pi / omega
-    lo = max(min_order, lobe)
-    hi = max_order - max(guard_1x, lobe)
-    a = spec.amp
-    ao = np.abs(spec.order)
-    inside = (ao > lo) & (ao < hi)
-    locmax = np.zeros_like(inside)
-    locmax[1:-1] = (a[1:-1] >= a[:-2]) & (a[1:-1] >= a[2:])
-    cand = np.flatnonzero(inside & locmax)
-    if cand.size == 0:
-        return []
-    floor = float(np.median(a[inside]))
-    chosen = []
-    for k in cand[np.argsort(a[cand])[::-1]]:
-        if chosen and (len(chosen) >= n_peaks or a[k] < min_rel * a[chosen[0]]):
-            break
-        if all(abs(spec.order[k] - spec.order[j]) > 2 * lobe for j in chosen):
-            chosen.append(k)
+    lobe = peak_lobe(spec.window, fs, x.size, omega)
+    chosen, floor = pick_peaks(spec.amp, spec.order, lobe, n_peaks, min_rel, min_order,
+                               guard_1x, max_order)
     peaks = []
     for k in chosen:
         if refine:

@@ -196,3 +196,111 @@ def test_duffing_period_doubling_route(gamma, kind, k):
     y = odeint(f, [1.0, 0.0], period * np.arange(500), rtol=1e-10, atol=1e-10)
     m = mo.classify_motion(y[250:])
     assert (m.kind, m.k) == (kind, k)
+
+
+# ------------------------------------------------- against the previous implementation
+# tests/analysis_reference.py: detect_period by a loop, closed_curve_test by qhull,
+# sequence_peak with its spectrum twice, zero_one_test by FFT correlation, classify_motion
+# projecting the samples three times and running the 0-1 test always.
+
+def _reference():
+    import os
+    import sys
+    sys.path.insert(0, os.path.dirname(__file__))
+    import analysis_reference
+    return analysis_reference
+
+
+def _sample_sets():
+    rng = np.random.default_rng(21)
+    g = (np.sqrt(5) - 1) / 2
+    th = 2 * np.pi * g * np.arange(128)
+    torus2 = np.column_stack([np.where(np.arange(128) % 2, 1.0, -1.0) + 0.1 * np.cos(th),
+                              0.1 * np.sin(th)])
+    decay = np.column_stack([0.5 ** np.arange(40) * np.cos(np.arange(40)),
+                             0.5 ** np.arange(40) * np.sin(np.arange(40))])
+    return {
+        'period-1': np.tile([[0.3, 0.1]], (32, 1)) + 1e-9 * rng.normal(size=(32, 2)),
+        'period-3': np.tile([[0.3, 0.1], [0.2, -0.1], [-0.1, 0.0]], (11, 1)),
+        'logistic period-4': logistic(3.5, 64),
+        'golden torus 32': golden_torus(32), 'golden torus 33': golden_torus(33),
+        'golden torus 512': golden_torus(512), 'torus on 2 curves': torus2,
+        'henon 32': henon(32), 'henon 200': henon(200), 'logistic chaos': logistic(4.0, 300),
+        'near resonance': np.column_stack([np.cos(2 * np.pi * 0.3334 * np.arange(64)),
+                                           np.sin(2 * np.pi * 0.3334 * np.arange(64))]),
+        'converging': decay, 'too few': henon(20), 'noise': rng.normal(size=(48, 2)),
+        'line': np.column_stack([np.linspace(0, 1, 40) ** 2, np.zeros(40)]),
+    }
+
+
+def test_classify_motion_equals_the_previous_implementation():
+    """The same kind and k everywhere; with details the same numbers: the 0-1 test's K and
+    the hull's length ratio to rounding (another summation order), the sequence's refined
+    peak to the bounded Brent minimiser's tolerance (tests/test_spectra.py); details=False
+    (the live analyzer) gives the same kind and k without the work done only for details.
+    """
+    ref = _reference()
+    kinds = set()
+    for name, s in _sample_sets().items():
+        a, b = mo.classify_motion(s), ref.classify_motion(s)
+        c = mo.classify_motion(s, details=False)
+        assert (a.kind, a.k) == (b.kind, b.k) == (c.kind, c.k), name
+        kinds.add(a.kind)
+        assert a.details.keys() == b.details.keys(), name
+        for key, v in b.details.items():
+            u = a.details[key]
+            if isinstance(v, dict):
+                assert u.keys() == v.keys()
+                for kk in v:
+                    assert u[kk] == pytest.approx(v[kk], rel=1e-12, abs=1e-14), (name, kk)
+            elif isinstance(v, np.ndarray):
+                np.testing.assert_array_equal(u, v)
+            elif key == 'sequence_freq':        # a refined peak: the minimiser's tolerance
+                tol = 4 * (1.5e-8 * abs(v) + 4 / 3 * 1e-6 / len(s))
+                assert u == pytest.approx(v, abs=tol, nan_ok=True), name
+            elif key == 'sequence_sharpness':   # its amplitude, flat at the peak
+                assert u == pytest.approx(v, rel=1e-8), name
+            elif isinstance(v, float):
+                assert u == pytest.approx(v, rel=1e-12, abs=1e-14, nan_ok=True), (name, key)
+            else:
+                assert u == v, (name, key)
+    assert kinds == set(mo.KINDS)
+
+
+def test_zero_one_test_equals_the_fft_correlation():
+    """Short records take the lagged sums directly, long ones the FFT correlation; the
+    cached tables are those of the seed: K and K_c equal the previous code's to rounding.
+    """
+    ref = _reference()
+    rng = np.random.default_rng(22)
+    for n in (20, 32, 64, 100, 500, 2000):
+        phi = rng.normal(size=n)
+        for kw in ({}, {'seed': 3}, {'n_c': 20, 'ncut': 7}):
+            k1, kc1 = mo.zero_one_test(phi, **kw)
+            k2, kc2 = ref.zero_one_test(phi, **kw)
+            assert k1 == pytest.approx(k2, abs=1e-12)
+            np.testing.assert_allclose(kc1, kc2, rtol=0, atol=1e-12)
+    g1, g2 = np.random.default_rng(5), np.random.default_rng(5)    # a Generator as seed
+    assert mo.zero_one_test(phi, seed=g1)[0] == pytest.approx(
+        ref.zero_one_test(phi, seed=g2)[0], abs=1e-12)
+
+
+def test_detect_period_and_hull_equal_the_previous_code():
+    ref = _reference()
+    from scipy.spatial import ConvexHull
+    for name, s in _sample_sets().items():
+        for k_max in (1, 4, 16):
+            assert pc.detect_period(s, k_max=k_max) == ref.detect_period(s, k_max=k_max)
+    big = np.tile([[0.1, 0.2], [0.3, 0.1], [0.2, 0.2], [0.0, 0.1], [0.1, 0.1]], (20000, 1))
+    assert pc.detect_period(big) == ref.detect_period(big) == 5          # the loop
+    rng = np.random.default_rng(23)
+    for n in (3, 4, 10, 32, 500):
+        for p in (rng.normal(size=(n, 2)), rng.integers(0, 3, (n, 2)).astype(float),
+                  np.column_stack([np.arange(n), 2.0 * np.arange(n)]),
+                  np.column_stack([np.arange(n), 1e-14 * rng.normal(size=n)])):
+            try:
+                want = ConvexHull(p).area
+            except Exception:
+                want = 0.0
+            assert pc.hull_perimeter(p) == pytest.approx(want, rel=1e-12, abs=0)
+    assert pc.hull_perimeter(np.zeros((2, 2))) == 0.0

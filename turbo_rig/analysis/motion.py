@@ -13,6 +13,7 @@ Tests used (all documented, none is "many points"):
   closed_curve_test`) and the sample sequence has a sharp, non-rational spectral line
   (:func:`~turbo_rig.analysis.poincare.sequence_peak`): the rotation number.
 """
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -49,29 +50,55 @@ def zero_one_test(phi, n_c=100, ncut=None, seed=0, c_range=(np.pi / 5, 4 * np.pi
     phi = np.asarray(phi, float)
     n_total = phi.size
     ncut = max(2, n_total // 10) if ncut is None else ncut
-    rng = np.random.default_rng(seed)
-    cs = rng.uniform(c_range[0], c_range[1], n_c)
-    j = np.arange(1, n_total + 1)
+    if isinstance(seed, (int, np.integer)):       # the tables of a given seed are cached
+        cs, e, osc, osc0 = _zero_one_tables(n_total, int(n_c), int(ncut), int(seed),
+                                            float(c_range[0]), float(c_range[1]))
+    else:
+        cs, e, osc, osc0 = _zero_one_make(n_total, n_c, ncut, seed, c_range)
     nn = np.arange(1, ncut + 1)
     mean2 = np.mean(phi) ** 2
     m = n_total - ncut          # number of terms averaged (the same for every n)
-    z = np.cumsum(phi[None, :] * np.exp(1j * np.outer(cs, j)), axis=1)   # p_c + i q_c
-    # M_c(n) = mean_{i<m} |z[i+n] - z[i]|^2, the cross term by FFT correlation
+    z = np.cumsum(phi[None, :] * e, axis=1)                    # p_c + i q_c
+    # M_c(n) = mean_{i<m} |z[i+n] - z[i]|^2
     a2 = np.abs(z) ** 2
     c2 = np.concatenate([np.zeros((n_c, 1)), np.cumsum(a2, axis=1)], axis=1)
     head = c2[:, m]                                            # sum_{i<m} |z_i|^2
     tail = c2[:, nn + m] - c2[:, nn]                           # sum_{i<m} |z_{i+n}|^2
     size = 1 << int(np.ceil(np.log2(2 * n_total)))
-    zf = np.fft.fft(z, size, axis=1)
-    hf = np.fft.fft(z[:, :m], size, axis=1)
-    cross = np.fft.ifft(zf * np.conj(hf), axis=1)[:, nn]        # sum_{i<m} z_{i+n} conj(z_i)
+    if ncut * m <= 3 * size * np.log2(size):
+        # short records (the live analyzer's 32 keyphasors): the ncut lagged sums directly
+        zc = np.conj(z[:, :m])
+        cross = np.stack([np.einsum('ij,ij->i', z[:, k:k + m], zc) for k in nn], axis=1)
+    else:
+        # the cross term by FFT correlation
+        zf = np.fft.fft(z, size, axis=1)
+        hf = np.fft.fft(z[:, :m], size, axis=1)
+        cross = np.fft.ifft(zf * np.conj(hf), axis=1)[:, nn]    # sum_{i<m} z_{i+n} conj z_i
     mc = (head[:, None] + tail - 2.0 * cross.real) / m
-    d = mc - mean2 * (1 - np.cos(np.outer(cs, nn))) / (1 - np.cos(cs))[:, None]
+    d = mc - mean2 * osc / osc0
     dc = d - d.mean(axis=1, keepdims=True)
     nc = nn - nn.mean()
     den = np.sqrt(np.sum(dc ** 2, axis=1) * np.sum(nc ** 2))
     kc = np.where(den > 0, dc @ nc / np.where(den > 0, den, 1.0), 0.0)
     return float(np.median(kc)), kc
+
+
+def _zero_one_make(n_total, n_c, ncut, seed, c_range):
+    """The c values, ``exp(i c j)``, ``1 - cos(c n)`` and ``1 - cos(c)`` of the 0-1 test."""
+    rng = np.random.default_rng(seed)
+    cs = rng.uniform(c_range[0], c_range[1], n_c)
+    e = np.exp(1j * np.outer(cs, np.arange(1, n_total + 1)))
+    osc = 1 - np.cos(np.outer(cs, np.arange(1, ncut + 1)))
+    return cs, e, osc, (1 - np.cos(cs))[:, None]
+
+
+@functools.lru_cache(maxsize=8)
+def _zero_one_tables(n_total, n_c, ncut, seed, c_lo, c_hi):
+    """:func:`_zero_one_make` cached per record length and seed (read-only)."""
+    out = _zero_one_make(n_total, n_c, ncut, seed, (c_lo, c_hi))
+    for a in out:
+        a.setflags(write=False)
+    return out
 
 
 @dataclass
@@ -150,8 +177,10 @@ def _is_converging(s, tol):
     if d.size < 8 or d[-1] <= tol:
         return False
     ld = np.log(d)
+    if not ld[-1] < ld[0] - np.log(10.0):      # the cheap half of the test first
+        return False
     i = np.arange(ld.size)
-    return bool(np.corrcoef(i, ld)[0, 1] < -0.9 and ld[-1] < ld[0] - np.log(10.0))
+    return bool(np.corrcoef(i, ld)[0, 1] < -0.9)
 
 
 def _near_rational(x, q_max=12, tol=2e-3):
@@ -164,7 +193,8 @@ def _near_rational(x, q_max=12, tol=2e-3):
 
 
 def classify_motion(samples, tol=None, rel_tol=1e-3, k_max=16, k_chaotic=0.7,
-                    sharp_min=20.0, lyapunov=None, lyapunov_tol=0.0, qp_curves_max=4):
+                    sharp_min=20.0, lyapunov=None, lyapunov_tol=0.0, qp_curves_max=4,
+                    details=True):
     """
     Classify the motion from stroboscopic samples (n,) or (n, d).
 
@@ -180,6 +210,9 @@ def classify_motion(samples, tol=None, rel_tol=1e-3, k_max=16, k_chaotic=0.7,
     'transient/unknown'.
     Needs n >= 32 beyond the period test; about 100 or more for a reliable 0-1 test.
     The 0-1 test does not tell chaos from noise: samples must come from a deterministic run.
+    details=False (the live analyzer, which reads only ``kind``): the same kind and k, without
+    the work done only for ``details``: no clusters of a periodic orbit, and the 0-1 test
+    only where the decision needs it (then ``details['K']`` is missing when it did not).
     """
     s = pc.as_points(samples)
     n = s.shape[0]
@@ -188,7 +221,8 @@ def classify_motion(samples, tol=None, rel_tol=1e-3, k_max=16, k_chaotic=0.7,
     det = {'n': n, 'tol': tol}
     k = pc.detect_period(s, tol=tol, k_max=k_max)
     if k is not None:
-        det['points'] = pc.cluster(s, tol)[1]
+        if details:
+            det['points'] = pc.cluster(s, tol)[1]
         return MotionType('period-1' if k == 1 else 'period-k', k, det)
     if _is_converging(s, tol):
         det['reason'] = 'converging'
@@ -200,18 +234,32 @@ def classify_motion(samples, tol=None, rel_tol=1e-3, k_max=16, k_chaotic=0.7,
     if n < 32:
         det['reason'] = 'too few samples'
         return MotionType('transient/unknown', 0, det)
-    kval, _ = zero_one_test(pc.plane_projection(s)[:, 0])
-    det['K'] = kval
+    proj = pc.plane_projection(s)          # of s[0::1] too: projected once, used thrice
+    kval = None
+    if details:
+        kval, _ = zero_one_test(proj[:, 0])
+        det['K'] = kval
     for nc in range(1, qp_curves_max + 1):
         if n // nc < 32:
             break
-        subs = [s[j::nc] for j in range(nc)]
-        curves = [pc.closed_curve_test(u) for u in subs]
-        freq, sharp = pc.sequence_peak(subs[0])
-        rational = _near_rational(abs(freq)) if np.isfinite(freq) else None
         if nc == 1:
+            curves = [pc.closed_curve_projected(proj)]
+            freq, sharp = pc.sequence_peak_projected(proj)
+            rational = _near_rational(abs(freq)) if np.isfinite(freq) else None
             det.update({'curve': curves[0], 'sequence_freq': freq,
                         'sequence_sharpness': sharp, 'near_rational': rational})
+        else:
+            # only a return reads these: stop at the first open curve
+            projs = [pc.plane_projection(s[j::nc]) for j in range(nc)]
+            curves = []
+            for q in projs:
+                curves.append(pc.closed_curve_projected(q))
+                if not curves[-1]['closed']:
+                    break
+            if not curves[-1]['closed']:
+                continue
+            freq, sharp = pc.sequence_peak_projected(projs[0])
+            rational = _near_rational(abs(freq)) if np.isfinite(freq) else None
         if all(c['closed'] for c in curves) and sharp >= sharp_min and rational is None:
             # sequence_freq is then in cycles per nc iterates
             det.update({'curves': nc, 'curve': curves[0], 'sequence_freq': freq,
@@ -225,6 +273,9 @@ def classify_motion(samples, tol=None, rel_tol=1e-3, k_max=16, k_chaotic=0.7,
         det['reason'] = 'line spectrum on a curve near p/q = %s: phase-locked or slowly ' \
             'drifting quasi-periodic (record too short to tell)' % (det['near_rational'],)
         return MotionType('transient/unknown', 0, det)
+    if kval is None:
+        kval, _ = zero_one_test(proj[:, 0])
+        det['K'] = kval
     if kval >= k_chaotic:
         return MotionType('chaotic', 0, det)
     det['reason'] = 'no test conclusive'

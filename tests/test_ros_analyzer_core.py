@@ -114,7 +114,7 @@ def test_malformed_blocks_are_skipped():
 def test_failing_analysis_is_skipped(monkeypatch):
     def boom(*a, **k):
         raise ValueError('record shorter than one revolution')
-    monkeypatch.setattr(analyzer_core.spectra, 'synchronous_1x', boom)
+    monkeypatch.setattr(analyzer_core, 'analyse_window', boom)
     core = WindowAnalyzer(BEARINGS, W, S)
     assert feed(core, record(3000)) == []
     assert core.windows == 0 and core.windows_skipped == len(core.skips) > 0

@@ -4,8 +4,10 @@ Blocks (samples x channels, labelled as in :func:`turbo_rig.ros.topics.waveform_
 buffered; every ``step_revs`` shaft revolutions a window of the last ``window_revs``
 revolutions is analysed with :mod:`turbo_rig.analysis` (spectra, subsynchronous peak, 1x
 phasor, motion type from the keyphasor samples, film features and the streaming onset
-detector with hysteresis). Used by the analyzer node and, unchanged, on a direct run of the
-dynamics engine (tests), so both go through the same analysis.
+detector with hysteresis), all probes and films of the window at once
+(:mod:`turbo_rig.analysis.live_window`: about 5 ms per window of 4 probes at 30,000 rpm and
+20 kHz, ``bench/bench_analyzer_window.py``). Used by the analyzer node and, unchanged, on a
+direct run of the dynamics engine (tests), so both go through the same analysis.
 
 The verdict (:class:`~turbo_rig.analysis.onset_verdict.LiveIntervals`): an onset needs
 ``min_points`` consecutive unstable windows (default 3), the first ``skip_first`` windows
@@ -19,14 +21,14 @@ a sample time going backwards, a block with the wrong shape or non-finite sample
 too short to analyse or an analysis that fails is recorded as a :class:`Skip` (time span,
 windows lost, reason) in :attr:`WindowAnalyzer.skips`, and windowing restarts after it.
 """
+import bisect
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from turbo_rig.analysis import spectra
+from turbo_rig.analysis.live_window import FilmSpec, analyse_window, warm_up
 from turbo_rig.analysis.motion import classify_motion
 from turbo_rig.analysis.onset_verdict import LiveIntervals
-from turbo_rig.analysis.onsets import features_from_orbits
 
 
 @dataclass
@@ -76,6 +78,8 @@ MIN_FILL = 0.9
 SKIP_FIRST = 3
 MIN_POINTS = 3
 MERGE_WITHIN = 80.0
+# keyphasor samples kept per probe (8 s at 30,000 rpm; a window needs window_revs of them)
+KP_BUFFER = 4096
 
 
 @dataclass
@@ -116,11 +120,14 @@ class WindowAnalyzer:
         self._next_end = None
         self._step_used = self.step_revs
         self._kp = {}
+        self._kp_seen = {}          # keyphasors ever added, per probe
+        self._kp_descent = {}       # index (of all ever added) of the last one out of order
         self.windows = 0
         self.skips = []             # every Skip, in order
         self.windows_skipped = 0
         self.samples_lost = 0
         self.t_seen = None          # sim time (s) of the last sample of the last block read
+        warm_up()                   # compiled kernels ready before the first window
 
     # ---------------------------------------------------------------- live settings
     def set_window(self, window_revs=None, step_revs=None):
@@ -157,9 +164,23 @@ class WindowAnalyzer:
 
     # ---------------------------------------------------------------- input
     def add_keyphasor(self, bearing, part, t, x, y):
-        buf = self._kp.setdefault((bearing, part), [])
+        key = (bearing, part)
+        buf = self._kp.setdefault(key, [])
+        seen = self._kp_seen.get(key, 0)
+        if buf and not t >= buf[-1][0]:
+            self._kp_descent[key] = seen        # the buffer is not in time order
         buf.append((t, x, y))
-        del buf[:-4096]
+        self._kp_seen[key] = seen + 1
+        del buf[:-KP_BUFFER]
+
+    def _keyphasors(self, key, t0, t1):
+        """The buffered keyphasor samples of a probe with t0 <= t <= t1, in arrival order."""
+        buf = self._kp.get(key, [])
+        first = self._kp_seen.get(key, 0) - len(buf)     # index of buf[0] among all added
+        if self._kp_descent.get(key, -1) <= first:       # in time order: bisect
+            lo = bisect.bisect_left(buf, t0, key=_time)
+            return buf[lo:bisect.bisect_right(buf, t1, lo=lo, key=_time)]
+        return [s for s in buf if t0 <= s[0] <= t1]
 
     def add_block(self, fs, names, data):
         """Add a block; returns the list of :class:`WindowResult` completed by it.
@@ -318,47 +339,54 @@ class WindowAnalyzer:
         self.windows_skipped += 1
 
     def _analyse(self, w, speed):
+        """All probes and films of the window at once (:func:`~turbo_rig.analysis.
+        live_window.analyse_window`: shared fits and batched FFTs, equal to the
+        one-probe-at-a-time functions to rounding).
+        """
         t = self._col_of(w, 't')
-        ph = self._col_of(w, 'phi')
         fs = self.fs
         res = WindowResult(float(t[0]), float(t[-1]), speed)
+        keys, xy, films = [], [], []
         for b in self.bearings:
-            parts = ['journal'] + (['ring'] if b.has_ring else [])
-            xy = {}
-            for part in parts:
-                x = self._col_of(w, '%s/%s/x' % (b.name, part))
-                y = self._col_of(w, '%s/%s/y' % (b.name, part))
-                xy[part] = np.column_stack([x, y])
-                res.probes[(b.name, part)] = self._probe(x, y, ph, fs, speed, t, b.name, part)
+            for part in ['journal'] + (['ring'] if b.has_ring else []):
+                keys.append((b.name, part))
+                xy.append((self._col_of(w, '%s/%s/x' % (b.name, part)),
+                           self._col_of(w, '%s/%s/y' % (b.name, part))))
+        motions = [self._motion(k, t) for k in keys]
+        for b in self.bearings:
             if b.has_ring:
                 spin = float(np.mean(self._col_of(w, '%s/ring/spin' % b.name)))
-                rho = spin / speed if speed > 0 else float('nan')
-                motion = res.probes[(b.name, 'journal')].motion
-                feat = features_from_orbits(speed, speed, fs, xy['journal'], xy['ring'],
-                                            b.c_inner, b.c_outer, ring_ratio=rho,
-                                            motion=motion)
-                res.features[b.name] = feat
-                res.events += self.verdict.update(b.name, speed, feat)
+                j = keys.index((b.name, 'journal'))
+                films.append(FilmSpec(j, keys.index((b.name, 'ring')), b.c_inner, b.c_outer,
+                                      spin / speed if speed > 0 else float('nan'),
+                                      motions[j]))
+        probes, feats = analyse_window(fs, speed, self._col_of(w, 'phi'), xy, films,
+                                       self.max_order)
+        for key, pw, motion in zip(keys, probes, motions):
+            pk = pw.subsync
+            res.probes[key] = ProbeResult(
+                orders=pw.orders, amplitude=pw.amplitude, full_orders=pw.full_orders,
+                full_amplitude=pw.full_amplitude, sync_amplitude=float(pw.sync.amplitude),
+                sync_phase=float(pw.sync.phase_lag),
+                subsync_ratio=float(pk.order) if pk is not None else 0.0,
+                subsync_amplitude=float(pk.amplitude) if pk is not None else 0.0,
+                motion=motion)
+        ring_bearings = [b for b in self.bearings if b.has_ring]
+        for b, feat in zip(ring_bearings, feats):
+            res.features[b.name] = feat
+            res.events += self.verdict.update(b.name, speed, feat)
         return res
 
-    def _probe(self, x, y, phi, fs, speed, t, bearing, part):
-        sp = spectra.amplitude_spectrum(x, fs, omega=speed)
-        keep = sp.order <= self.max_order
-        fu = spectra.full_spectrum(x, y, fs, omega=speed)
-        keepf = np.abs(fu.order) <= self.max_order
-        ph = spectra.synchronous_1x(x - np.mean(x), phi)
-        pk = spectra.dominant_subsynchronous(x + 1j * y, fs, speed)
-        motion = 'transient/unknown'
-        kp = [s for s in self._kp.get((bearing, part), []) if t[0] <= s[0] <= t[-1] + 1e-9]
-        if len(kp) >= 8:
-            try:
-                motion = classify_motion(np.array([[s[1], s[2]] for s in kp])).kind
-            except Exception:
-                motion = 'transient/unknown'
-        return ProbeResult(
-            orders=sp.order[keep], amplitude=sp.amp[keep], full_orders=fu.order[keepf],
-            full_amplitude=fu.amp[keepf], sync_amplitude=float(ph.amplitude),
-            sync_phase=float(ph.phase_lag),
-            subsync_ratio=float(pk.order) if pk is not None else 0.0,
-            subsync_amplitude=float(pk.amplitude) if pk is not None else 0.0,
-            motion=motion)
+    def _motion(self, key, t):
+        """Motion type from the probe's keyphasor samples within the window's time span."""
+        kp = self._keyphasors(key, t[0], t[-1] + 1e-9)
+        if len(kp) < 8:
+            return 'transient/unknown'
+        try:
+            return classify_motion(np.array([[s[1], s[2]] for s in kp]), details=False).kind
+        except Exception:
+            return 'transient/unknown'
+
+
+def _time(sample):
+    return sample[0]

@@ -30,7 +30,7 @@ def test_markers_are_the_orbits_centres_and_clearances_in_the_housing_frames(ros
                              topics.BLOCKS)
     sim = ros.add(SimulatorNode(context=ros.context, parameter_overrides=[
         P('config', CONFIG), P('duration', dur), P('initial_speed', 1566.0), P('chunk', chunk),
-        P('waveform_rate', 10000.0), P('marker_scale', scale),
+        P('waveform_rate', 10000.0), P('marker_scale', scale), P('marker_rate', 1000.0),
         P('wait_nodes', 'rviz_stand_in')]))       # t = 0 once our subscriptions match
     n_chunks = int(round(dur / chunk))
     assert ros.wait_for(lambda: sim.done and len(got['markers']) == n_chunks
@@ -64,3 +64,18 @@ def test_markers_are_the_orbits_centres_and_clearances_in_the_housing_frames(ros
     assert strip.shape == poly.shape
     assert np.allclose(strip, poly * scale, rtol=1e-6, atol=1e-9)   # Point32 is float32
     assert topics.stamp_to_s(last.markers[0].header.stamp) == pytest.approx(dur)
+
+
+def test_markers_at_their_rate(ros):  # noqa: F811
+    """``marker_rate`` 25 Hz with 10 ms chunks: the first chunk's, then every fourth."""
+    from turbo_rig.ros.simulator_node import SimulatorNode
+    node = ros.node('rviz_stand_in')
+    got = []
+    node.create_subscription(MarkerArray, topics.MARKERS, got.append, topics.RELIABLE)
+    sim = ros.add(SimulatorNode(context=ros.context, parameter_overrides=[
+        P('config', CONFIG), P('duration', 0.09), P('initial_speed', 1566.0),
+        P('chunk', 0.01), P('waveform_rate', 10000.0), P('marker_rate', 25.0),
+        P('wait_nodes', 'rviz_stand_in')]))
+    assert ros.wait_for(lambda: sim.done and len(got) == 3, timeout=120)
+    stamps = [topics.stamp_to_s(a.markers[0].header.stamp) for a in got]
+    assert stamps == pytest.approx([0.01, 0.05, 0.09])

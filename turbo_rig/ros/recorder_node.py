@@ -30,8 +30,8 @@ def default_bag_path():
 DRAIN_QUIET = 0.3
 DRAIN_MAX = 2.0
 #: wall seconds to let messages queue after a pass that took some (each subscription's
-#: reader queue is KEEP_ALL or 1000 deep: at 5,000 messages/s, 5 ms is 25 messages)
-BATCH_WAIT = 0.005
+#: reader queue is KEEP_ALL or 1000 deep: at 5,000 messages/s, 20 ms is 100 messages)
+BATCH_WAIT = 0.02
 
 
 class RecorderNode(Node):

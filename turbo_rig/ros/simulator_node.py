@@ -105,6 +105,12 @@ class SimulatorNode(Node):
         self.stop_on_done = declare(self, 'stop_on_done', True,
                                     'stop when /rig/sweep/done arrives',
                                     on_set=self._setter('stop_on_done'))
+        self.marker_rate = declare(self, 'marker_rate', 25.0,
+                                   '/rig/markers per simulated second (Hz; at most one per '
+                                   'chunk: a MarkerArray costs ~1 ms to publish, and 25 per '
+                                   'second at real time is what RViz draws)', 0.1, 1e4,
+                                   on_set=self._setter('marker_rate'))
+        self._marker_t = None
         self.marker_scale = declare(self, 'marker_scale', 1000.0,
                                     'magnification of the /rig/markers lengths (1000: 1 um '
                                     'drawn as 1 mm)', 1.0, 1e6,
@@ -639,8 +645,15 @@ class SimulatorNode(Node):
             self.pub_kp_block.publish(msg)
 
     def _publish_markers(self, r):
-        """/rig/markers: the bearings at the end of the chunk, for RViz."""
+        """/rig/markers: the bearings at the end of the chunk, for RViz, ``marker_rate``
+        times per simulated second (the first chunk's, then the first chunk at least
+        1 / marker_rate later).
+        """
         from turbo_rig.ros.markers import bearing_markers
+        if self._marker_t is not None and \
+                r.t[-1] < self._marker_t + 1.0 / self.marker_rate - 1e-9:
+            return
+        self._marker_t = float(r.t[-1])
         probes = []
         for i, b in enumerate(self.core.bearings):
             name = self.core.probes[i]

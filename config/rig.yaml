@@ -27,9 +27,9 @@ turbo_rig_simulator:
     # however the nodes are started (turbo-rig rig, ros2 run, ros2 launch)
     wait_nodes: turbo_rig_analyzer,turbo_rig_recorder,turbo_rig_sweep
     method: bdf                           # config | rodas5p | rodas4 | bdf (fastest here)
-    rtol: 5.0e-7                          # BDF: strobe error ~4e-6 of C_i + C_o, within 1e-5
-                                          # (bench/bench_integrator.py: 5.8e-6 at 7e-7)
-    atol: 1.0e-9
+    rtol: 5.0e-7                          # BDF: strobe error 5e-6 of C_i + C_o, within 1e-5
+                                          # (tests/test_rig_tolerance.py)
+    atol: 1.0e-8                          # scaled states, as in the bench's accuracy check
 
 turbo_rig_analyzer:
   ros__parameters:

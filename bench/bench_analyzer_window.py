@@ -4,8 +4,8 @@ CPU per analysis window of the live analyzer (``WindowAnalyzer``), split per par
 Run: .venv/bin/python bench/bench_analyzer_window.py [--duration 0.5] [--repeats 3]
 
 The record is the simulator core's (``SimCore`` on config/paper_turbocharger.yaml at
-omega_bar 10 = 30,000 rpm, BDF at the rig's rtol 1e-7, 0.05 s settled, then ``--duration``
-s in 20 ms chunks at 20 kHz, 40 samples per revolution): waveform blocks with the simulator
+omega_bar 10 = 30,000 rpm with the simulator's method, tolerances and settling time from
+config/rig.yaml, then ``--duration`` s in 20 ms chunks at 20 kHz, 40 samples per revolution): waveform blocks with the simulator
 node's channel layout and the keyphasor samples of every probe, fed to a ``WindowAnalyzer``
 built as the analyzer node builds it (model config -> bearing specs, 32-revolution windows
 every 8, the node's default thresholds). Each chunk's keyphasors go in before its block (the
@@ -30,19 +30,37 @@ import time  # noqa: E402
 import numpy as np  # noqa: E402
 
 CONFIG = 'config/paper_turbocharger.yaml'
+RIG = 'config/rig.yaml'
 FS = 20000.0
 CHUNK = 0.02
 BUDGET_MS = 6.0
 
 
-def simulate(duration, omega_bar=10.0, settle=0.05):
+def rig_simulator_params(path=RIG):
+    """The simulator node's integration settings in the rig's parameter file (defaults if
+    absent): method, rtol, atol, settle.
+    """
+    import yaml
+    p = {'method': 'bdf', 'rtol': 5e-7, 'atol': 1e-8, 'settle': 0.05}
+    try:
+        with open(path) as f:
+            got = yaml.safe_load(f)['turbo_rig_simulator']['ros__parameters']
+        p.update({k: got[k] for k in p if k in got})
+    except (OSError, KeyError, TypeError):
+        pass
+    return p
+
+
+def simulate(duration, omega_bar=10.0):
     """Waveform blocks (fs, names, data) and keyphasors [(key, t, x, y)] per chunk."""
     from turbo_rig.ros.sim_core import SimCore
     from turbo_rig.config import load_config
     from turbo_rig.model import build_model
     speed = float(build_model(load_config(CONFIG)).omega(omega_bar))
-    core = SimCore(CONFIG, FS, speed0=speed, rtol=1e-7, atol=1e-9, method='bdf')
-    core.settle(settle)
+    p = rig_simulator_params()
+    core = SimCore(CONFIG, FS, speed0=speed, rtol=float(p['rtol']), atol=float(p['atol']),
+                   method=str(p['method']))
+    core.settle(float(p['settle']))
     parts = []
     for i, b in enumerate(core.bearings):
         parts += [(core.probes[i], 'journal')]

@@ -7,10 +7,11 @@ The record is the simulator core's (``SimCore`` on config/paper_turbocharger.yam
 omega_bar 10 = 30,000 rpm with the simulator's method, tolerances and settling time from
 config/rig.yaml, then ``--duration`` s in 20 ms chunks at 20 kHz, 40 samples per
 revolution): waveform blocks with the simulator node's channel layout and the keyphasor
-samples of every probe, fed to a ``WindowAnalyzer`` built as the analyzer node builds it (model config -> bearing specs, 32-revolution windows
-every 8, the node's default thresholds). Each chunk's keyphasors go in before its block (the
-worst case: every window then classifies the motion on all its 32 samples). BLAS runs on
-one thread, as ``turbo-rig rig`` gives its nodes.
+samples of every probe, fed to a ``WindowAnalyzer`` built as the analyzer node builds it
+(model config -> bearing specs, 32-revolution windows every 8, the node's default
+thresholds). Each chunk's keyphasors go in before its block (the worst case: every window
+then classifies the motion on all its 32 samples). BLAS runs on one thread, as
+``turbo-rig rig`` gives its nodes.
 
 Prints the CPU time (``time.process_time``) per window, best of ``--repeats`` passes over the
 same blocks, its median and maximum over the windows, the ratio to a plain baseline

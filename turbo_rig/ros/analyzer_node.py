@@ -26,8 +26,8 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64, Float64MultiArray, String
 
 from turbo_rig.ros import cdr, topics
-from turbo_rig.ros.common import (declare, flush_publishers, node_list, resolve_config, run,
-                                  set_sim_time, wait_matched)
+from turbo_rig.ros.common import (QuietEndpoints, declare, flush_publishers, node_list,
+                                  resolve_config, run, set_sim_time, wait_matched)
 
 OK, WARN, ERROR = b'\x00', b'\x01', b'\x02'
 
@@ -68,7 +68,7 @@ def revolution_strips(carry, t, rev, xy):
     return times, strips, (tt[a:], rr_[a:], pts[a:], whole)
 
 
-class AnalyzerNode(Node):
+class AnalyzerNode(QuietEndpoints, Node):
     """Turns waveform blocks into spectra, subharmonics, motion types and onset events."""
 
     def __init__(self, **kwargs):

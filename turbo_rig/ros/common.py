@@ -119,6 +119,29 @@ def live_parameters(node):
     return sorted(getattr(node, '_turbo_live', {}))
 
 
+class QuietEndpoints:
+    """Node mixin: publishers and subscriptions without rclpy's default QoS event handlers.
+
+    rclpy gives every endpoint two event handlers (incompatible QoS, incompatible type),
+    and the executor adds each to its wait set on every pass: with the analyzer's 40
+    publishers a ``spin_once`` cost 718 us, without them 137 us (measured with 40
+    publishers and 10 subscriptions). A subscriber with a mismatched QoS still reports it
+    on its own side. Pass ``event_callbacks`` explicitly to keep handlers on one endpoint.
+    """
+
+    def create_publisher(self, *args, **kwargs):
+        from rclpy.event_handler import PublisherEventCallbacks
+        kwargs.setdefault('event_callbacks',
+                          PublisherEventCallbacks(use_default_callbacks=False))
+        return super().create_publisher(*args, **kwargs)
+
+    def create_subscription(self, *args, **kwargs):
+        from rclpy.event_handler import SubscriptionEventCallbacks
+        kwargs.setdefault('event_callbacks',
+                          SubscriptionEventCallbacks(use_default_callbacks=False))
+        return super().create_subscription(*args, **kwargs)
+
+
 def node_list(text):
     """``'turbo_rig_analyzer, turbo_rig_recorder'`` -> list of node names."""
     return [n.strip().lstrip('/') for n in str(text).split(',') if n.strip()]

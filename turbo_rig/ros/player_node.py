@@ -16,7 +16,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from turbo_rig.ros.bag import SkipCount, iter_messages, open_reader
-from turbo_rig.ros.common import ParameterError, declare, run
+from turbo_rig.ros.common import QuietEndpoints, ParameterError, declare, run
 from turbo_rig.ros.msgdefs import message_class
 
 
@@ -35,7 +35,7 @@ def _qos_from_metadata(meta):
         return QoSProfile(depth=100)
 
 
-class PlayerNode(Node):
+class PlayerNode(QuietEndpoints, Node):
     """Republishes every message of a bag on its topic, in log-time order."""
 
     def __init__(self, **kwargs):

@@ -18,7 +18,7 @@ from std_msgs.msg import Bool
 
 from turbo_rig.ros import topics
 from turbo_rig.ros.bag import BagWriter, qos_from_rclpy
-from turbo_rig.ros.common import declare, resolve_config, run
+from turbo_rig.ros.common import QuietEndpoints, declare, resolve_config, run
 
 
 def default_bag_path():
@@ -34,7 +34,7 @@ DRAIN_MAX = 2.0
 BATCH_WAIT = 0.02
 
 
-class RecorderNode(Node):
+class RecorderNode(QuietEndpoints, Node):
     """Subscribes raw to every matching topic and writes the bytes to a bag."""
 
     def __init__(self, **kwargs):

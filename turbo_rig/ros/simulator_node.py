@@ -29,7 +29,7 @@ from visualization_msgs.msg import MarkerArray
 
 from turbo_rig.config.schema import SOLVER_METHODS
 from turbo_rig.ros import cdr, topics
-from turbo_rig.ros.common import (declare, flush_publishers, missing_subscribers,
+from turbo_rig.ros.common import (QuietEndpoints, declare, flush_publishers, missing_subscribers,
                                   node_list, resolve_config, run, unmatched)
 
 OK, WARN, ERROR = b'\x00', b'\x01', b'\x02'
@@ -43,7 +43,7 @@ def _status(level, name, message, values):
                             values=[KeyValue(key=k, value=str(v)) for k, v in values])
 
 
-class SimulatorNode(Node):
+class SimulatorNode(QuietEndpoints, Node):
     """Owns the model and the integrator; publishes positions, orbits, waveforms, speeds."""
 
     def __init__(self, **kwargs):

@@ -15,7 +15,7 @@ from sensor_msgs.msg import FluidPressure, JointState
 from std_msgs.msg import Bool, Float64
 
 from turbo_rig.ros import topics
-from turbo_rig.ros.common import (declare, flush_publishers, missing_subscribers,
+from turbo_rig.ros.common import (QuietEndpoints, declare, flush_publishers, missing_subscribers,
                                   node_list, resolve_config, run, set_sim_time)
 from turbo_rig.ros.profiles import load_profile
 
@@ -28,7 +28,7 @@ def speed_converter(config_path):
     return model.omega
 
 
-class SweepNode(Node):
+class SweepNode(QuietEndpoints, Node):
     """Publishes speed and feed-pressure setpoints along a profile, then ends the run."""
 
     def __init__(self, **kwargs):

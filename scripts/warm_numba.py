@@ -5,7 +5,8 @@ The kernels are compiled with ``cache=True`` into ``__pycache__`` next to their 
 first time they run; doing it here, once, spares the first `turbo-rig rig` (and the first
 test run) the compile before the simulator's first chunk. Runs the simulator's chunk
 stepper (no ROS) for a few milliseconds with every integrator on the paper's rotor: the
-same kernels, with the same argument types, as the rig's simulator node.
+same kernels, with the same argument types, as the rig's simulator node; then the
+analyzer's window kernels (:func:`turbo_rig.analysis.live_window.warm_up`).
 """
 import os
 import sys
@@ -27,7 +28,9 @@ def main():
         if res.status != 0:
             print('warm_numba: %s chunk failed: %s' % (method, res.message), file=sys.stderr)
             return 1
-    print('warm_numba: kernels compiled and cached (%s) in %.0f s'
+    from turbo_rig.analysis.live_window import warm_up
+    warm_up()                       # the analyzer's window kernels (spectra, motion type)
+    print('warm_numba: kernels compiled and cached (%s; analyzer window) in %.0f s'
           % (', '.join(SOLVER_METHODS), time.monotonic() - t0))
     return 0
 

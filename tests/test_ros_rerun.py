@@ -149,3 +149,50 @@ def test_headless_viewer_shows_the_live_stream(tmp_path):
     # not a blank window: the panels draw lines, bars and images in many colours
     colours = np.unique((img[..., :3] * 31).astype(int).reshape(-1, 3), axis=0)
     assert len(colours) > 200, len(colours)
+
+
+def _rows(path):
+    """{entity path: time-stamped rows} from the recording's store summary (a line per
+    chunk; static rows, e.g. a series' style, left out).
+    """
+    out = {}
+    for line in RrdReader(str(path)).store().summary().splitlines():
+        name, rows, static = line.split()[:3]
+        if static == 'static=False':
+            out[name] = out.get(name, 0) + int(rows.split('=')[1])
+    return out
+
+
+def test_drawings_at_the_frame_rate_time_series_every_sample(tmp_path):
+    """frame_period 0.04 s with a sample every 0.01 s: orbits drawn every fourth sample,
+    the Poincare set at most as often, every speed and scalar sample kept (sent as
+    columns by flush), nothing left unsent at close.
+    """
+    path = tmp_path / 'rig.rrd'
+    view = RigView(PROBES, rrd_path=str(path), clearances=CLEARANCES, frame_period=0.04)
+    th = np.linspace(0, 2 * np.pi, 41)
+    strip = 1e-5 * np.column_stack([np.cos(th), np.sin(th)])
+    for k in range(30):
+        t = 0.01 * k
+        view.speed(t, 'shaft', 300.0 + k)
+        view.scalar(t, 'rig/turbine/journal/subsync_ratio', 0.45)
+        view.orbits('turbine', 'journal', [t], [strip])
+        for n in range(8):                      # 8 revolutions per sample
+            view.poincare(t, 'turbine', 'journal', 1e-6 * n, 0.0)
+        if k % 10 == 9:
+            view.flush()
+    assert view.due('x', 'k', 0.0) and not view.due('x', 'k', 0.039) and \
+        view.due('x', 'k', 0.04)
+    view.close()
+    rows = _rows(path)
+    assert rows['/rig/turbine/journal/orbit'] == 8            # t = 0, 0.04, ..., 0.28
+    assert rows['/rig/speed/shaft'] == 30
+    assert rows['/rig/turbine/journal/subsync_ratio'] == 30
+    assert rows['/rig/turbine/journal/poincare'] == 8 + 1     # every frame, and at close
+    # frame_period 0: every drawing
+    path0 = tmp_path / 'all.rrd'
+    view = RigView(PROBES, rrd_path=str(path0), clearances=CLEARANCES, frame_period=0.0)
+    for k in range(30):
+        view.orbits('turbine', 'journal', [0.01 * k], [strip])
+    view.close()
+    assert _rows(path0)['/rig/turbine/journal/orbit'] == 30

@@ -115,13 +115,12 @@ class AnalyzerNode(QuietEndpoints, Node):
                                    'film eccentricity ratio reported as contact (ERROR)',
                                    0.5, 1.0, on_set=lambda v: setattr(self, 'contact_ecc', v))
         rrd = declare(self, 'rrd', '', 'write a rerun .rrd here ("" = no file)')
-        self.bar_period = declare(
-            self, 'rerun_spectrum_period', 0.04, 'sim seconds between the spectrum bar '
-            'charts logged to rerun per probe (0 = every window; each costs ~1 ms, and 25 '
-            'per second at real time is what a screen shows); the waterfall, the '
-            'subsynchronous scalars and the topics keep every window', 0.0, 10.0,
-            on_set=lambda v: setattr(self, 'bar_period', v))
-        self._bar_t = {}
+        frame = declare(
+            self, 'rerun_frame_period', 0.04, 'sim seconds between two rerun drawings of a '
+            "probe's spectrum bar chart, orbit and Poincare set (0.04: 25 frames per second "
+            'at real time; 0 = every window and block; each drawing costs ~1 ms); the '
+            'waterfall rows, the time series and the topics keep every window', 0.0, 10.0,
+            on_set=lambda v: setattr(self.view, 'frame_period', v) if self.view else None)
         port = declare(self, 'rerun_port', 0,
                        'serve the rerun stream on 127.0.0.1:<port> (0 = off)', 0, 65535)
         self.wait_nodes = node_list(declare(
@@ -147,7 +146,7 @@ class AnalyzerNode(QuietEndpoints, Node):
         if rrd or port:
             from turbo_rig.ros.rerun_view import RigView
             self.view = RigView(self.parts, rrd_path=rrd or None, serve_port=port,
-                                max_order=max_order,
+                                max_order=max_order, frame_period=frame,
                                 clearances={b.name: (b.c_inner, b.c_outer) for b in self.specs})
             if self.view.uri:
                 self.get_logger().info('rerun stream: %s' % self.view.uri)
@@ -356,6 +355,8 @@ class AnalyzerNode(QuietEndpoints, Node):
                                         'far): %s: %s' % (res.t_end, self.publish_errors,
                                                           type(exc).__name__, exc))
             self.latency.append(time.monotonic() - w0)
+        if self.view is not None:
+            self.view.flush()           # the block's time-series samples, one column each
         if self.core.t_seen is not None:
             self.pub_progress.publish(Float64(data=self.core.t_seen))
         for sk in self.core.skips[seen:]:
@@ -397,11 +398,9 @@ class AnalyzerNode(QuietEndpoints, Node):
             p[key + ('subsync_amplitude',)].publish(cdr.float64(pr.subsync_amplitude))
             p[key + ('motion',)].publish(cdr.string(pr.motion))
             if self.view is not None:
-                bar = res.t_end >= self._bar_t.get(key, -np.inf) + self.bar_period - 1e-12
-                if bar:
-                    self._bar_t[key] = res.t_end
                 self.view.spectrum(res.t_end, key[0], key[1], pr.orders, pr.amplitude,
-                                   speed=res.speed, bar=bar)
+                                   speed=res.speed,
+                                   bar=self.view.due('spectrum', key, res.t_end))
                 self.view.scalar(res.t_end, 'rig/%s/%s/subsync_ratio' % key,
                                  abs(pr.subsync_ratio))
                 self.view.scalar(res.t_end, 'rig/%s/%s/subsync_amplitude_um' % key,

@@ -37,6 +37,10 @@ VIEWER_PORT = 9876     # the rerun viewer's own gRPC port: serving there breaks 
 LEVELS = {0: 'INFO', 1: 'WARN', 2: 'ERROR'}     # DiagnosticStatus OK / WARN / ERROR
 
 
+#: the waterfall image is re-logged at most every this many frames (``frame_period``)
+WATERFALL_FRAMES = 5
+
+
 def level_name(level):
     """rerun log level of a DiagnosticStatus level (bytes or int) or a level name."""
     if isinstance(level, bytes):
@@ -57,8 +61,14 @@ class RigView:
 
     def __init__(self, probes, rrd_path=None, serve_port=0, application_id='turbo_rig',
                  poincare_keep=400, waterfall_rows=120, max_order=2.0, n_order_bins=120,
-                 poincare_every=8, clearances=None):
+                 poincare_every=8, clearances=None, frame_period=0.04):
         self.probes = list(probes)               # [(bearing, part)]
+        # sim seconds between two drawings of a probe's orbit, Poincare set or spectrum bar
+        # chart (0.04: 25 frames per second at real time, what a screen shows); the time
+        # series (speeds, subsynchronous ratio and amplitude) keep every sample
+        self.frame_period = float(frame_period)
+        self._drawn = {}
+        self._series = {}
         self.max_order = float(max_order)
         # bearing -> (inner, outer) film clearance (m): circles and orbit bounds
         self.clearances = dict(clearances or {})
@@ -193,13 +203,36 @@ class RigView:
         self.rec.set_time('sim_time', duration=float(t))
 
     def speed(self, t, name, value):
-        """A speed sample (rad/s) on ``rig/speed/<name>``."""
-        self._t(t)
-        self.rec.log('rig/speed/%s' % name, rr.Scalars(float(value)))
+        """A speed sample (rad/s) on ``rig/speed/<name>`` (sent with :meth:`flush`)."""
+        self.scalar(t, 'rig/speed/%s' % name, value)
 
     def scalar(self, t, path, value):
-        self._t(t)
-        self.rec.log(path, rr.Scalars(float(value)))
+        """A time-series sample; kept until :meth:`flush` sends each series' samples in one
+        column (a log call per sample costs ~0.1 ms, at 30,000 rpm 1,000 samples per
+        simulated second).
+        """
+        times, values = self._series.setdefault(path, ([], []))
+        times.append(float(t))
+        values.append(float(value))
+
+    def flush(self):
+        """Send the kept time-series samples (the analyzer calls this once per block)."""
+        for path, (times, values) in self._series.items():
+            if times:
+                self.rec.send_columns(
+                    path, indexes=[rr.TimeColumn('sim_time', duration=np.asarray(times))],
+                    columns=rr.Scalars.columns(scalars=np.asarray(values)))
+        self._series = {}
+
+    def due(self, what, key, t):
+        """True (and the time noted) when ``what`` of probe ``key`` was last drawn at least
+        ``frame_period`` s of sim time before ``t`` (or never): the view's frame rate.
+        """
+        last = self._drawn.get((what, key))
+        if last is not None and t < last + self.frame_period - 1e-12:
+            return False
+        self._drawn[(what, key)] = t
+        return True
 
     def orbit(self, t, bearing, part, x, y):
         """One revolution of positions (m) -> line strip in micrometres."""
@@ -216,7 +249,7 @@ class RigView:
         block (at 30,000 rpm ten revolutions, which at one call each cost ten times more);
         a P1 orbit draws as one loop, a P2 or quasi-periodic one shows its spread.
         """
-        if not len(strips):
+        if not len(strips) or not self.due('orbit', (bearing, part), times[-1]):
             return
         self._t(times[-1])
         # consecutive revolutions share their end points: one polyline draws them all (one
@@ -231,15 +264,16 @@ class RigView:
     def poincare(self, t, bearing, part, x, y):
         """Once-per-revolution sample (m); the last ``poincare_keep`` points are shown.
 
-        The accumulated set is re-logged every ``poincare_every`` revolutions (and on close),
-        which keeps the recording linear in the run length.
+        The accumulated set is re-logged every ``poincare_every`` revolutions, at most once
+        per ``frame_period`` (and on close), which keeps the recording linear in the run
+        length.
         """
         key = (bearing, part)
         buf = self._poincare[key]
         buf.append((x * UM, -y * UM))      # y up, as the orbit
         self._pc_count[key] = self._pc_count.get(key, 0) + 1
         self._pc_t[key] = t
-        if self._pc_count[key] % self._pc_every == 0:
+        if self._pc_count[key] % self._pc_every == 0 and self.due('poincare', key, t):
             self._log_poincare(key)
 
     def _log_poincare(self, key):
@@ -274,8 +308,12 @@ class RigView:
         rows = self._wf[key]
         rows.append((float(speed), row))
         del rows[:-20000]                  # a long run by hand: the latest windows
-        # the growing image is re-logged every few rows (keeps the .rrd linear in length)
-        if len(rows) % max(4, len(rows) // 10) == 0:
+        # the growing image is re-logged every few rows (keeps the .rrd linear in length),
+        # at most every WATERFALL_FRAMES frames (an image costs ~1 ms)
+        last = self._drawn.get(('waterfall', key))
+        if len(rows) % max(4, len(rows) // 10) == 0 and (
+                last is None or t >= last + WATERFALL_FRAMES * self.frame_period - 1e-12):
+            self._drawn[('waterfall', key)] = t
             self._log_waterfall(key)
         else:
             self._wf_dirty.add(key)
@@ -319,6 +357,7 @@ class RigView:
         self.rec.log('rig/events', rr.TextLog(text, level=level_name(level)))
 
     def close(self):
+        self.flush()
         for key in self._pc_t:
             self._log_poincare(key)
         for key in list(self._wf_dirty):

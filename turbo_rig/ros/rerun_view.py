@@ -69,6 +69,8 @@ class RigView:
         self.frame_period = float(frame_period)
         self._drawn = {}
         self._series = {}
+        self._series_sent = None        # sim time of the last flush that sent
+        self._bar_orders = {}           # spectrum path -> the orders of its last bar chart
         self.max_order = float(max_order)
         # bearing -> (inner, outer) film clearance (m): circles and orbit bounds
         self.clearances = dict(clearances or {})
@@ -215,8 +217,18 @@ class RigView:
         times.append(float(t))
         values.append(float(value))
 
-    def flush(self):
-        """Send the kept time-series samples (the analyzer calls this once per block)."""
+    def flush(self, force=False):
+        """Send the kept time-series samples, one column per series, once they span
+        ``WATERFALL_FRAMES`` frames (a column send costs ~0.3 ms, five single logs) or when
+        ``force``d (at close). The analyzer calls this after every block.
+        """
+        t_max = max((ts[-1] for ts, _ in self._series.values() if ts), default=None)
+        if t_max is None:
+            return
+        if not force and self._series_sent is not None and \
+                t_max < self._series_sent + WATERFALL_FRAMES * self.frame_period - 1e-12:
+            return
+        self._series_sent = t_max
         for path, (times, values) in self._series.items():
             if times:
                 self.rec.send_columns(
@@ -293,14 +305,20 @@ class RigView:
         orders = np.asarray(orders, dtype=float)
         amps = np.asarray(amplitudes, dtype=float) * UM
         if bar:
-            # the bins are uniform in order: their spacing without a median over all
-            width = float(orders[-1] - orders[0]) / (len(orders) - 1) if len(orders) > 1 \
-                else 0.01
-            self.rec.log('rig/%s/%s/spectrum' % (bearing, part),
-                         rr.BarChart(amps.astype(np.float32),
-                                     abscissa=orders.astype(np.float32),
-                                     widths=np.full(len(orders), width * 0.9,
-                                                    dtype=np.float32)))
+            path = 'rig/%s/%s/spectrum' % (bearing, part)
+            if np.array_equal(self._bar_orders.get(path), orders):
+                # the same bins as the last chart (a window of a fixed number of
+                # revolutions has fixed orders): the amplitudes alone, half the cost
+                self.rec.log(path, rr.BarChart(amps.astype(np.float32)))
+            else:
+                self._bar_orders[path] = orders
+                # the bins are uniform in order: their spacing without a median over all
+                width = float(orders[-1] - orders[0]) / (len(orders) - 1) \
+                    if len(orders) > 1 else 0.01
+                self.rec.log(path, rr.BarChart(amps.astype(np.float32),
+                                               abscissa=orders.astype(np.float32),
+                                               widths=np.full(len(orders), width * 0.9,
+                                                              dtype=np.float32)))
         if not np.isfinite(speed):
             return
         row = np.interp(self.order_grid, orders, amps, left=0.0, right=0.0)
@@ -357,7 +375,7 @@ class RigView:
         self.rec.log('rig/events', rr.TextLog(text, level=level_name(level)))
 
     def close(self):
-        self.flush()
+        self.flush(force=True)
         for key in self._pc_t:
             self._log_poincare(key)
         for key in list(self._wf_dirty):

@@ -6,7 +6,11 @@
   - transports: shared memory, and UDPv4 restricted to the loopback interface (an interface
     allow-list of 127.0.0.1), instead of the builtin UDPv4 on every interface;
   - discovery: unicast to the well-known ports of 127.0.0.1 (initial peers), metatraffic
-    and user traffic on 127.0.0.1; no multicast socket is opened (checked). Note: an empty
+    on 127.0.0.1; no multicast socket is opened (checked);
+  - user traffic: the transports' default locators, i.e. shared memory between the rig's
+    processes and UDP on 127.0.0.1 (the allow-list) as the fallback. No
+    defaultUnicastLocatorList: listing 127.0.0.1 there forced every message onto UDP
+    (a publish cost 36 us instead of 19 us over shared memory, measured). Note: an empty
     metatrafficMulticastLocatorList element makes Fast DDS 2.14 drop the whole profile
     silently, and so does a <dds> root element: keep <profiles> as the root.
   `turbo-rig rig` and scripts/test.sh set FASTDDS_DEFAULT_PROFILES_FILE (and the older
@@ -45,9 +49,6 @@
             <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
           </initialPeersList>
         </builtin>
-        <defaultUnicastLocatorList>
-          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
-        </defaultUnicastLocatorList>
       </rtps>
     </participant>
 </profiles>

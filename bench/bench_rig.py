@@ -67,6 +67,27 @@ class CpuSampler(threading.Thread):
         return {n: b[n] - a[n] for n in b if n in a}
 
 
+def simulator_core_alone(rpm, waveform_rate, chunks=10):
+    """Baseline of this run: CPU seconds per simulated second of the simulator's chunk
+    stepper alone (no ROS), at the rig's tolerances (config/rig.yaml) and speed.
+    """
+    from turbo_rig.ros.sim_core import SimCore
+    with open(os.path.join(os.path.dirname(HERE), 'config', 'rig.yaml')) as f:
+        p = yaml.safe_load(f)['turbo_rig_simulator']['ros__parameters']
+    w = rpm * 2 * np.pi / 60
+    core = SimCore(os.path.join(os.path.dirname(HERE), 'config', 'paper_turbocharger.yaml'),
+                   waveform_rate, speed0=w, rtol=float(p['rtol']), atol=float(p['atol']),
+                   method=p['method'])
+    dt = float(p['chunk'])
+    core.settle(0.05)
+    for _ in range(3):
+        core.step(core.t + dt, w, core.feed)
+    c0 = time.process_time()
+    for _ in range(chunks):
+        core.step(core.t + dt, w, core.feed)
+    return (time.process_time() - c0) / (chunks * dt)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--rpm', type=float, default=30000.0)
@@ -84,6 +105,7 @@ def main():
                                     'start': {'speed': a.rpm},
                                     'segments': [{'type': 'dwell', 'duration': a.duration}]}},
                        f)
+    base0 = simulator_core_alone(a.rpm, a.waveform_rate)
     sampler = CpuSampler(os.path.join(os.path.abspath(out), 'params.yaml'))
     sampler.start()
     t0 = time.monotonic()
@@ -92,6 +114,7 @@ def main():
     wall = time.monotonic() - t0
     sampler.stop.set()
     sampler.join()
+    base = 0.5 * (base0 + simulator_core_alone(a.rpm, a.waveform_rate))
 
     with open(os.path.join(out, 'params.yaml')) as f:
         params = yaml.safe_load(f)
@@ -171,6 +194,10 @@ def main():
                       % (n, busy[n], busy[n] / run_wall, busy[n] / T))
         print('    %-10s %7.2f s  (%4.2f cores, %5.2f CPU-s per simulated s; 1x on 2 cores '
               'needs under 2)' % ('all', total, total / run_wall, total / T))
+        print('  baseline of this run: the simulator core alone (no ROS, same tolerances) '
+              'takes %.2f CPU-s per simulated s (before and after the rig); the whole rig '
+              '%.2f times that, the simulator node %.2f times'
+              % (base, total / T / base, busy.get('simulator', float('nan')) / T / base))
     print('\n  CPU per node (user+system, over the node process lifetime):')
     for n in NODES:
         if n in sampler.cpu:

@@ -9,7 +9,7 @@ import pytest
 
 pytest.importorskip('rclpy')
 from geometry_msgs.msg import Point32, PointStamped, PolygonStamped  # noqa: E402
-from std_msgs.msg import Float64, String  # noqa: E402
+from std_msgs.msg import Float64, Float64MultiArray, MultiArrayDimension, String  # noqa: E402
 from rclpy.serialization import deserialize_message, serialize_message  # noqa: E402
 
 from turbo_rig.ros import cdr  # noqa: E402
@@ -107,3 +107,21 @@ def test_cdr_length_of_struct_sequences(frame, n):
         raw = serialize_message(msg)
         ref = ts.serialize_cdr(ts.deserialize_cdr(raw, name), name)
         assert msgdefs.cdr_length(name, raw) == len(ref)
+
+
+@pytest.mark.parametrize('labels', [('order,amplitude[m]', 'bins'), ('', 'a'), ('abc',),
+                                    ('samples@20000Hz', 't[s],phi[rad],x[m]')])
+@pytest.mark.parametrize('n', [0, 1, 6])
+def test_float64_multi_array_bytes(labels, n):
+    data = np.arange(n * len(labels), dtype=float) * 1.5e-6 - 2.0
+    dims = [(lab, n, n * (len(labels) - k)) for k, lab in enumerate(labels)]
+    m = Float64MultiArray()
+    m.layout.dim = [MultiArrayDimension(label=lab, size=sz, stride=st) for lab, sz, st in dims]
+    m.layout.data_offset = 0
+    m.data = data.tolist()
+    b = cdr.float64_multi_array(dims, data)
+    a = serialize_message(m)
+    assert len(a) - len(b) in (0, 4) or len(a) == len(b)
+    assert deserialize_message(b, Float64MultiArray) == m
+    from turbo_rig.ros import msgdefs
+    assert msgdefs.cdr_length('std_msgs/msg/Float64MultiArray', b) == len(b)

@@ -358,7 +358,7 @@ class AnalyzerNode(QuietEndpoints, Node):
         if self.view is not None:
             self.view.flush()           # the block's time-series samples, one column each
         if self.core.t_seen is not None:
-            self.pub_progress.publish(Float64(data=self.core.t_seen))
+            self.pub_progress.publish(cdr.float64(self.core.t_seen))
         for sk in self.core.skips[seen:]:
             self._report_skip(sk)
 
@@ -386,12 +386,11 @@ class AnalyzerNode(QuietEndpoints, Node):
         self.pub_speed.publish(cdr.float64(res.speed))
         for key, pr in res.probes.items():
             p = self._pubs
-            p[key + ('spectrum',)].publish(topics.spectrum_array(
-                Float64MultiArray(), pr.orders, pr.amplitude))
-            p[key + ('full_spectrum',)].publish(topics.spectrum_array(
-                Float64MultiArray(), pr.full_orders, pr.full_amplitude))
-            # scalars as CDR bytes (turbo_rig.ros.cdr): 1,800 messages per simulated
-            # second at 30,000 rpm, half the cost of message objects
+            # as CDR bytes (turbo_rig.ros.cdr): 1,800 messages per simulated second at
+            # 30,000 rpm, a half to a third of the cost of message objects
+            p[key + ('spectrum',)].publish(topics.spectrum_cdr(pr.orders, pr.amplitude))
+            p[key + ('full_spectrum',)].publish(topics.spectrum_cdr(pr.full_orders,
+                                                                    pr.full_amplitude))
             p[key + ('sync_amplitude',)].publish(cdr.float64(pr.sync_amplitude))
             p[key + ('sync_phase',)].publish(cdr.float64(pr.sync_phase))
             p[key + ('subsync_ratio',)].publish(cdr.float64(pr.subsync_ratio))

@@ -59,3 +59,27 @@ def string(text):
     """std_msgs/String."""
     data = text.encode('utf-8') + b'\x00'
     return _ENCAPSULATION + struct.pack('<I', len(data)) + data
+
+
+def float64_multi_array(dims, data, data_offset=0):
+    """std_msgs/Float64MultiArray: ``dims`` a list of (label, size, stride), ``data`` the
+    values (flattened, float64).
+    """
+    parts = [_ENCAPSULATION, struct.pack('<I', len(dims))]
+    n = 4
+    for label, size, stride in dims:
+        text = label.encode('utf-8') + b'\x00'
+        pad = b'\x00' * ((-n) % 4)
+        parts += [pad, struct.pack('<I', len(text)), text]
+        n += len(pad) + 4 + len(text)
+        pad = b'\x00' * ((-n) % 4)
+        parts += [pad, struct.pack('<II', size, stride)]
+        n += len(pad) + 8
+    values = np.ascontiguousarray(data, dtype='<f8').ravel()
+    pad = b'\x00' * ((-n) % 4)
+    parts += [pad, struct.pack('<II', data_offset, values.size)]
+    n += len(pad) + 8
+    if values.size:
+        parts.append(b'\x00' * ((-n) % 8))
+        parts.append(values.tobytes())
+    return b''.join(parts)

@@ -148,6 +148,17 @@ def spectrum_array(msg, orders, amplitudes):
     return msg
 
 
+def spectrum_cdr(orders, amplitudes):
+    """:func:`spectrum_array` as CDR bytes, to publish raw (no message object)."""
+    import numpy as np
+
+    from turbo_rig.ros import cdr
+    n = len(orders)
+    data = np.concatenate([np.asarray(orders, dtype=float).ravel(),
+                           np.asarray(amplitudes, dtype=float).ravel()])
+    return cdr.float64_multi_array([('order,amplitude[m]', 2, 2 * n), ('bins', n, n)], data)
+
+
 def stamp_to_s(stamp):
     """builtin_interfaces/Time -> seconds."""
     return stamp.sec + 1e-9 * stamp.nanosec

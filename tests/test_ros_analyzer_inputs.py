@@ -90,4 +90,7 @@ def test_keyphasor_blocks_replace_the_per_probe_topics(ros):  # noqa: F811
         assert [s[0] for s in got] == [0.001, 0.003, 0.005]
         assert got[-1][1:] == (5e-6, 6e-6)
     assert an._kp_subs == []                # the per-probe subscriptions are gone
+    # a replay from the start: earlier times are taken in again
+    blocks.publish(_kp_block([[0.0005] + [7e-6, 8e-6] * len(an.parts)], an.parts))
+    assert ros.wait_for(lambda: all(an.core._kp_seen.get(k) == 4 for k in an.parts))
     assert ros.wait_for(lambda: per_probe.get_subscription_count() == 0)

@@ -14,6 +14,7 @@ is skipped, never fatal: each skip is logged and published as a WARN
 After every block the sim time of its last sample goes out on ``/rig/analysis/progress``, so
 the simulator can hold back instead of overrunning the block queue (back-pressure).
 """
+import collections
 import time
 
 import numpy as np
@@ -174,7 +175,7 @@ class AnalyzerNode(QuietEndpoints, Node):
         self._kp_subs = [self.create_subscription(
             PointStamped, topics.probe_topic(*key, 'keyphasor'),
             lambda m, k=key: self._on_kp(k, m), topics.PER_REV) for key in self.parts]
-        self._kp_last = {}          # probe -> sim time of the last keyphasor taken in
+        self._kp_last = {}          # probe -> the last keyphasor times taken in (0.1 us)
         # rerun orbits: one revolution of the waveform's samples, phi from 2 pi k to 2 pi
         # (k + 1); a revolution's samples wait here until the next one starts
         self._orbit_carry = {}
@@ -213,10 +214,15 @@ class AnalyzerNode(QuietEndpoints, Node):
 
     # ---------------------------------------------------------------- inputs
     def _add_keyphasor(self, key, t, x, y):
-        """One keyphasor sample (s, m); one already taken in (same time) is skipped."""
-        if t <= self._kp_last.get(key, -np.inf) + 1e-7:
+        """One keyphasor sample (s, m); one of the last 64 taken in again (the same time to
+        0.1 us: the per-probe topic and the block both had it) is skipped, and time may
+        run backwards (a replay from the start).
+        """
+        recent = self._kp_last.setdefault(key, collections.deque(maxlen=64))
+        tick = int(round(t * 1e7))
+        if tick in recent:
             return
-        self._kp_last[key] = t
+        recent.append(tick)
         self.core.add_keyphasor(key[0], key[1], t, x, y)
         if self.view is not None:
             self.view.poincare(t, key[0], key[1], x, y)

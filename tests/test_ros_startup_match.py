@@ -23,6 +23,17 @@ CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'config'
                       'paper_turbocharger.yaml')
 
 
+def _publish_blocks(wave, n, size=200):
+    """Publish a recorded run of ``n`` samples as waveform blocks; returns the samples."""
+    d = record(n)
+    for k in range(0, n, size):
+        msg = Float64MultiArray()
+        topics.waveform_layout(msg, size, NAMES, FS)
+        msg.data = d[k:k + size].ravel().tolist()
+        wave.publish(msg)
+    return d
+
+
 def test_unmatched_names_the_missing_node_then_is_empty(ros):  # noqa: F811
     node = ros.node('talker')
     pub = node.create_publisher(Float64, '/rig/test/a', topics.RELIABLE)
@@ -47,12 +58,7 @@ def test_analyzer_holds_its_first_window_until_the_recorder_subscribes(ros):  # 
         Parameter('subscriber_timeout', value=60.0)]))
     wave = feeder.create_publisher(Float64MultiArray, topics.WAVEFORM, topics.BLOCKS)
     assert ros.wait_for(lambda: wave.get_subscription_count() > 0)
-    d = record(4000)
-    for k in range(0, 4000, 200):
-        msg = Float64MultiArray()
-        topics.waveform_layout(msg, 200, NAMES, FS)
-        msg.data = d[k:k + 200].ravel().tolist()
-        wave.publish(msg)
+    d = _publish_blocks(wave, 4000)
     time.sleep(1.0)                   # the analyzer has the blocks, and holds its results
     assert an.core.windows == 0
     got = {}
@@ -90,12 +96,7 @@ def test_analyzer_warns_when_the_wait_times_out(ros):  # noqa: F811
         Parameter('subscriber_timeout', value=0.5)]))
     wave = feeder.create_publisher(Float64MultiArray, topics.WAVEFORM, topics.BLOCKS)
     assert ros.wait_for(lambda: wave.get_subscription_count() > 0)
-    d = record(2000)
-    for k in range(0, 2000, 200):
-        msg = Float64MultiArray()
-        topics.waveform_layout(msg, 200, NAMES, FS)
-        msg.data = d[k:k + 200].ravel().tolist()
-        wave.publish(msg)
+    d = _publish_blocks(wave, 2000)
     assert ros.wait_for(lambda: an.core.t_seen == d[-1, 0], timeout=30)
     assert ros.wait_for(lambda: any(s.name == 'turbo_rig/analyzer/subscribers'
                                     for m in diags for s in m.status), timeout=10)

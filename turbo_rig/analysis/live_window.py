@@ -94,18 +94,8 @@ def _phasor_weights(phi):
     """What :func:`spectra.order_phasor` at order 1 weights the samples with: (indices of
     the samples used, ``exp(-i phi) dphi`` at them, whole revolutions).
     """
-    phi = np.asarray(phi, float)
-    ok = np.flatnonzero(np.isfinite(phi))
-    phi = phi[ok]
-    if phi.size < 3:
-        raise ValueError('need at least 3 samples with a defined shaft angle')
-    dphi = np.empty_like(phi)
-    dphi[:-1] = np.diff(phi)
-    dphi[-1] = dphi[-2]
-    nrev = int(np.floor((phi[-1] + dphi[-1] - phi[0]) / (2.0 * np.pi) + 1e-9))
-    if nrev < 1:
-        raise ValueError('record shorter than one revolution')
-    use = phi < phi[0] + 2.0 * np.pi * nrev - 1e-9 * dphi.mean()
+    ok, use, dphi, nrev = spectra.whole_revolutions(phi)
+    phi = np.asarray(phi, float)[ok]
     v = np.exp(-1j * 1.0 * phi[use]) * dphi[use]
     sel = ok[use]
     if sel.size and sel[-1] - sel[0] == sel.size - 1:

@@ -607,6 +607,27 @@ def shaft_angle(t, keyphasor_times):
     return phi
 
 
+def whole_revolutions(phi):
+    """The samples of :func:`order_phasor`: ``(ok, use, dphi, nrev)`` with ``ok`` the
+    indices of the samples with a finite shaft angle, ``use`` the mask (over ``phi[ok]``)
+    of those within the ``nrev`` whole revolutions from the first, ``dphi`` the angle steps
+    (rad) of the rectangle rule.
+    """
+    phi = np.asarray(phi, float)
+    ok = np.flatnonzero(np.isfinite(phi))
+    phi = phi[ok]
+    if phi.size < 3:
+        raise ValueError('need at least 3 samples with a defined shaft angle')
+    dphi = np.empty_like(phi)
+    dphi[:-1] = np.diff(phi)
+    dphi[-1] = dphi[-2]
+    nrev = int(np.floor((phi[-1] + dphi[-1] - phi[0]) / (2.0 * np.pi) + 1e-9))
+    if nrev < 1:
+        raise ValueError('record shorter than one revolution')
+    use = phi < phi[0] + 2.0 * np.pi * nrev - 1e-9 * dphi.mean()
+    return ok, use, dphi, nrev
+
+
 def order_phasor(x, phi, order=1.0):
     """
     Compute the synchronous DFT of ``x`` at ``order`` over whole shaft revolutions.
@@ -617,19 +638,8 @@ def order_phasor(x, phi, order=1.0):
     rule in phi, exact for uniformly sampled angle with an integer number of samples per
     revolution and harmonics below the Nyquist order.
     """
-    x = np.asarray(x, float)
-    phi = np.asarray(phi, float)
-    ok = np.isfinite(phi)
-    x, phi = x[ok], phi[ok]
-    if phi.size < 3:
-        raise ValueError('need at least 3 samples with a defined shaft angle')
-    dphi = np.empty_like(phi)
-    dphi[:-1] = np.diff(phi)
-    dphi[-1] = dphi[-2]
-    nrev = int(np.floor((phi[-1] + dphi[-1] - phi[0]) / (2.0 * np.pi) + 1e-9))
-    if nrev < 1:
-        raise ValueError('record shorter than one revolution')
-    use = phi < phi[0] + 2.0 * np.pi * nrev - 1e-9 * dphi.mean()
+    ok, use, dphi, nrev = whole_revolutions(phi)
+    x, phi = np.asarray(x, float)[ok], np.asarray(phi, float)[ok]
     c = np.sum(x[use] * np.exp(-1j * order * phi[use]) * dphi[use]) / (np.pi * nrev)
     return Phasor(amplitude=abs(c), phase_lag=float(-np.angle(c)), coef=complex(c),
                   revolutions=nrev)

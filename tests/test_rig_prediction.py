@@ -90,3 +90,23 @@ def test_prediction_left_running_past_the_wait_says_where_its_result_goes(tmp_pa
     assert p.running()
     p.stop()
     assert not p.running()
+
+
+def test_a_run_elsewhere_reads_the_shipped_prediction(tmp_path):
+    """``turbo-rig rig config/rig.yaml --out /elsewhere``: the main job's prediction shipped
+    in bags/prediction_cache is found (and copied into that output's cache) instead of
+    being computed again for two minutes.
+    """
+    prof = resolve_config('profile_runup.yaml', 'config')
+    lo, hi, feed, _, _, manual = pr.profile_range(prof, CONFIG)
+    req = pr.request(CONFIG, lo, hi, feed)
+    assert pr.shipped_cache_path(req) is not None, 'the shipped cache is stale'
+    out = tmp_path / 'elsewhere' / 'run'
+    out.mkdir(parents=True)
+    p = pr.Prediction(req, pr.cache_path(str(out), req), str(out)).start()
+    assert p.source == 'cache' and p.proc is None and 'copied from' in p.note
+    s = p.collect(1.0)
+    assert 'error' not in s and s['intervals'] and s['source'] == 'cache'
+    assert os.path.isfile(pr.cache_path(str(out), req))
+    # another config: nothing shipped, computed as before (not started here)
+    assert pr.shipped_cache_path(pr.request(CONFIG, lo, 0.5 * (lo + hi), feed)) is None

@@ -14,6 +14,7 @@ whose key does not match is recomputed (and said so). No rclpy here.
 import hashlib
 import json
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -65,6 +66,16 @@ def cache_path(out_dir, req):
     """``<parent of the run dir>/prediction_cache/<key>.json``."""
     return os.path.join(os.path.dirname(os.path.abspath(out_dir)), CACHE_DIR,
                         req['key'] + '.json')
+
+
+def shipped_cache_path(req):
+    """The cache file of ``req`` shipped with turbo_rig (``bags/prediction_cache`` of the
+    source tree: the main job's prediction), or None if there is none.
+    """
+    from turbo_rig.ros.common import repo_config_dir
+    path = os.path.join(os.path.dirname(repo_config_dir()), 'bags', CACHE_DIR,
+                        req['key'] + '.json')
+    return path if os.path.isfile(path) else None
 
 
 def read_cache(path, key):
@@ -124,6 +135,18 @@ class Prediction:
         data, why = read_cache(self.path, self.req['key'])
         if data is not None:
             self.source = 'cache'
+            return self
+        shipped = shipped_cache_path(self.req)
+        if shipped is not None and os.path.abspath(shipped) != os.path.abspath(self.path) \
+                and read_cache(shipped, self.req['key'])[0] is not None:
+            # a run with --out elsewhere: the shipped prediction of the same config and
+            # range, copied into this output's cache (data only: JSON, parsed above)
+            os.makedirs(os.path.dirname(self.path), exist_ok=True)
+            tmp = self.path + '.tmp%d' % os.getpid()
+            shutil.copyfile(shipped, tmp)
+            os.replace(tmp, self.path)
+            self.source = 'cache'
+            self.note = 'copied from %s' % shipped
             return self
         self.note = why
         req_file = os.path.join(self.run_dir, 'prediction_request.json')

@@ -303,12 +303,19 @@ def run(node_factory, args=None, name='node', drain_on_signal=False):
         while rclpy.ok() and not getattr(node, 'done', False):
             try:
                 executor.spin_once(timeout_sec=0.1)
-            except RCLError:
+                if poll is not None:
+                    poll()
+            except Exception as exc:
                 if rclpy.ok():
                     raise
-                break   # the signal handler shut the context down mid-wait: a clean stop
-            if poll is not None:
-                poll()
+                # the signal handler shut the context down mid-wait or under a callback:
+                # a clean stop. rclpy's C++ layer can then fail in ways of its own (seen
+                # once: a pybind11 "Unable to convert call argument" in the sweep while the
+                # rig stopped it): said on stderr, not an exit code
+                if not isinstance(exc, RCLError):
+                    print('turbo-rig-%s: stopping; ignored: %s: %s'
+                          % (name, type(exc).__name__, exc), file=sys.stderr)
+                break
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except RCLError:

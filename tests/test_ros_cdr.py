@@ -125,3 +125,12 @@ def test_float64_multi_array_bytes(labels, n):
     assert deserialize_message(b, Float64MultiArray) == m
     from turbo_rig.ros import msgdefs
     assert msgdefs.cdr_length('std_msgs/msg/Float64MultiArray', b) == len(b)
+
+
+@pytest.mark.parametrize('t', [0.0, 0.02, 3.3, 1234.000000001])
+def test_clock_bytes(t):
+    from rosgraph_msgs.msg import Clock
+    m = Clock()
+    m.clock.sec, m.clock.nanosec = cdr.stamp_parts(t)
+    assert cdr.clock(*cdr.stamp_parts(t)) == serialize_message(m)
+    assert deserialize_message(cdr.clock(*cdr.stamp_parts(t)), Clock) == m

@@ -50,6 +50,11 @@ def polygon_stamped(sec, nanosec, frame_id, xy):
     return buf + pts.tobytes()
 
 
+def clock(sec, nanosec):
+    """rosgraph_msgs/Clock (builtin_interfaces/Time)."""
+    return _ENCAPSULATION + struct.pack('<iI', int(sec), int(nanosec))
+
+
 def float64(value):
     """std_msgs/Float64."""
     return _ENCAPSULATION + struct.pack('<d', value)

@@ -329,10 +329,8 @@ class SimulatorNode(QuietEndpoints, Node):
             return speed, feed
 
     def _publish_clock(self, t):
-        msg = Clock()
-        topics.s_to_stamp(t, msg.clock)
         self._answers_at_clock = self._answers
-        self.pub_clock.publish(msg)
+        self.pub_clock.publish(cdr.clock(*cdr.stamp_parts(t)))      # CDR bytes, raw
         self._clock_wall = time.monotonic()
 
     def _keep_alive_clock(self):
@@ -458,7 +456,7 @@ class SimulatorNode(QuietEndpoints, Node):
                         self.stats['lag'] = 0.0
                     else:
                         self.stats['lag'] = now - due
-                self.pub_rtf.publish(Float64(data=float(self.stats['rtf'])))
+                self.pub_rtf.publish(cdr.float64(float(self.stats['rtf'])))
                 if now - self._last_health >= 1.0:     # status once per wall second
                     self._last_health = now
                     self._publish_health()
@@ -565,14 +563,12 @@ class SimulatorNode(QuietEndpoints, Node):
         insp = sel[(idx[sel] % self.decim) == 0]
         for i in insp:
             stamp = topics.s_to_stamp(r.t[i], Clock().clock)
+            sec, ns = cdr.stamp_parts(r.t[i])
             for key in self.parts:
                 xy = (r.journal if key[1] == 'journal' else r.ring)[key[0]][i]
                 if np.all(np.isfinite(xy)):
-                    m = PointStamped()
-                    m.header.stamp = stamp
-                    m.header.frame_id = topics.frame_id(key[0], key[1])
-                    m.point.x, m.point.y = float(xy[0]), float(xy[1])
-                    self.pub_pos[key].publish(m)
+                    self.pub_pos[key].publish(cdr.point_stamped(
+                        sec, ns, topics.frame_id(*key), float(xy[0]), float(xy[1])))
             js = JointState()
             js.header.stamp = stamp
             js.name = ['shaft'] + ['%s_ring' % p for p in r.ring_speed]

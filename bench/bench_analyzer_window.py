@@ -54,7 +54,7 @@ def rig_simulator_params(path=RIG):
 
 def simulate(duration, omega_bar=10.0):
     """Waveform blocks (fs, names, data) and keyphasors [(key, t, x, y)] per chunk."""
-    from turbo_rig.ros.sim_core import SimCore
+    from turbo_rig.ros.sim_core import SimCore, waveform_block, waveform_channels
     from turbo_rig.config import load_config
     from turbo_rig.model import build_model
     speed = float(build_model(load_config(CONFIG)).omega(omega_bar))
@@ -62,33 +62,20 @@ def simulate(duration, omega_bar=10.0):
     core = SimCore(CONFIG, FS, speed0=speed, rtol=float(p['rtol']), atol=float(p['atol']),
                    method=str(p['method']))
     core.settle(float(p['settle']))
-    parts = []
-    for i, b in enumerate(core.bearings):
-        parts += [(core.probes[i], 'journal')]
-        if b.kind == 'floating_ring':
-            parts += [(core.probes[i], 'ring')]
-    names = ['t[s]', 'phi[rad]', 'speed[rad/s]']
-    for name, part in parts:
-        names += ['%s/%s/x[m]' % (name, part), '%s/%s/y[m]' % (name, part)]
-        if part == 'ring':
-            names.append('%s/ring/spin[rad/s]' % name)
+    parts = core.parts
+    names = waveform_channels(parts)
     chunks = []
     n = int(round(duration / CHUNK))
     for k in range(1, n + 1):
         r = core.step(k * CHUNK, speed, core.feed)
         if r.status != 0:
             raise RuntimeError('simulation stopped: %s' % r.message)
-        sel = np.flatnonzero(r.is_sample)
-        cols = [r.t[sel], r.phi[sel], r.speed[sel]]
         kps = []
         for name, part in parts:
             xy = (r.journal if part == 'journal' else r.ring)[name]
-            cols += [xy[sel, 0], xy[sel, 1]]
-            if part == 'ring':
-                cols.append(r.ring_speed[name][sel])
             for i in np.flatnonzero(r.is_rev):
                 kps.append(((name, part), float(r.t[i]), float(xy[i, 0]), float(xy[i, 1])))
-        chunks.append((np.column_stack(cols), sorted(kps, key=lambda s: s[1])))
+        chunks.append((waveform_block(r, parts), sorted(kps, key=lambda s: s[1])))
     return speed, names, chunks
 
 

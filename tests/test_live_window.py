@@ -62,34 +62,23 @@ def sim_record():
     """(fs, names, [(block, [(bearing, part, t, x, y)])]): 0.3 s at omega_bar 10, 20 kHz."""
     from turbo_rig.config import load_config
     from turbo_rig.model import build_model
-    from turbo_rig.ros.sim_core import SimCore
+    from turbo_rig.ros.sim_core import SimCore, waveform_block, waveform_channels
     fs = 20000.0
     speed = float(build_model(load_config(CONFIG)).omega(10.0))
     core = SimCore(CONFIG, fs, speed0=speed, rtol=1e-7, atol=1e-9, method='bdf')
     core.settle(0.05)
-    parts = []
-    for i, b in enumerate(core.bearings):
-        parts += [(core.probes[i], 'journal')] + \
-            ([(core.probes[i], 'ring')] if b.kind == 'floating_ring' else [])
-    names = ['t[s]', 'phi[rad]', 'speed[rad/s]']
-    for name, part in parts:
-        names += ['%s/%s/x[m]' % (name, part), '%s/%s/y[m]' % (name, part)]
-        if part == 'ring':
-            names.append('%s/ring/spin[rad/s]' % name)
+    parts = core.parts
+    names = waveform_channels(parts)
     chunks = []
     for k in range(1, 16):
         r = core.step(0.02 * k, speed, core.feed)
         assert r.status == 0, r.message
-        sel = np.flatnonzero(r.is_sample)
-        cols, kps = [r.t[sel], r.phi[sel], r.speed[sel]], []
+        kps = []
         for name, part in parts:
             xy = (r.journal if part == 'journal' else r.ring)[name]
-            cols += [xy[sel, 0], xy[sel, 1]]
-            if part == 'ring':
-                cols.append(r.ring_speed[name][sel])
             kps += [(name, part, float(r.t[i]), float(xy[i, 0]), float(xy[i, 1]))
                     for i in np.flatnonzero(r.is_rev)]
-        chunks.append((np.column_stack(cols), kps))
+        chunks.append((waveform_block(r, parts), kps))
     return fs, names, chunks
 
 

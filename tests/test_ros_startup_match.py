@@ -34,6 +34,20 @@ def _publish_blocks(wave, n, size=200):
     return d
 
 
+def _analyzer(ros, feeder, wait_nodes, timeout):  # noqa: F811
+    """An analyzer (8/4-revolution windows) waiting for ``wait_nodes``, and ``feeder``'s
+    waveform publisher, matched to it.
+    """
+    from turbo_rig.ros.analyzer_node import AnalyzerNode
+    an = ros.add(AnalyzerNode(context=ros.context, parameter_overrides=[
+        Parameter('config', value=CONFIG), Parameter('window_revs', value=8),
+        Parameter('step_revs', value=4), Parameter('wait_nodes', value=wait_nodes),
+        Parameter('subscriber_timeout', value=timeout)]))
+    wave = feeder.create_publisher(Float64MultiArray, topics.WAVEFORM, topics.BLOCKS)
+    assert ros.wait_for(lambda: wave.get_subscription_count() > 0)
+    return an, wave
+
+
 def test_unmatched_names_the_missing_node_then_is_empty(ros):  # noqa: F811
     node = ros.node('talker')
     pub = node.create_publisher(Float64, '/rig/test/a', topics.RELIABLE)
@@ -50,14 +64,8 @@ def test_analyzer_holds_its_first_window_until_the_recorder_subscribes(ros):  # 
     """Blocks arrive before the 'recorder' exists: without the wait its first windows
     would go nowhere; with it, the late subscriber gets every window from the first.
     """
-    from turbo_rig.ros.analyzer_node import AnalyzerNode
     feeder = ros.node('feeder')
-    an = ros.add(AnalyzerNode(context=ros.context, parameter_overrides=[
-        Parameter('config', value=CONFIG), Parameter('window_revs', value=8),
-        Parameter('step_revs', value=4), Parameter('wait_nodes', value='late_recorder'),
-        Parameter('subscriber_timeout', value=60.0)]))
-    wave = feeder.create_publisher(Float64MultiArray, topics.WAVEFORM, topics.BLOCKS)
-    assert ros.wait_for(lambda: wave.get_subscription_count() > 0)
+    an, wave = _analyzer(ros, feeder, 'late_recorder', 60.0)
     d = _publish_blocks(wave, 4000)
     time.sleep(1.0)                   # the analyzer has the blocks, and holds its results
     assert an.core.windows == 0
@@ -85,17 +93,11 @@ def test_analyzer_holds_its_first_window_until_the_recorder_subscribes(ros):  # 
 
 
 def test_analyzer_warns_when_the_wait_times_out(ros):  # noqa: F811
-    from turbo_rig.ros.analyzer_node import AnalyzerNode
     feeder = ros.node('feeder')
     diags = []
     feeder.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, diags.append,
                                topics.RELIABLE)
-    an = ros.add(AnalyzerNode(context=ros.context, parameter_overrides=[
-        Parameter('config', value=CONFIG), Parameter('window_revs', value=8),
-        Parameter('step_revs', value=4), Parameter('wait_nodes', value='no_such_recorder'),
-        Parameter('subscriber_timeout', value=0.5)]))
-    wave = feeder.create_publisher(Float64MultiArray, topics.WAVEFORM, topics.BLOCKS)
-    assert ros.wait_for(lambda: wave.get_subscription_count() > 0)
+    an, wave = _analyzer(ros, feeder, 'no_such_recorder', 0.5)
     d = _publish_blocks(wave, 2000)
     assert ros.wait_for(lambda: an.core.t_seen == d[-1, 0], timeout=30)
     assert ros.wait_for(lambda: any(s.name == 'turbo_rig/analyzer/subscribers'

@@ -78,6 +78,33 @@ class ChunkResult:
     nsteps: int = 0
 
 
+def waveform_channels(parts):
+    """Channel names of the waveform block (``name[unit]``) for the probes ``parts``
+    ([(probe, 'journal' | 'ring')]): time, shaft angle, shaft speed, then x, y per probe and
+    the spin of each ring.
+    """
+    names = ['t[s]', 'phi[rad]', 'speed[rad/s]']
+    for name, part in parts:
+        names += ['%s/%s/x[m]' % (name, part), '%s/%s/y[m]' % (name, part)]
+        if part == 'ring':
+            names.append('%s/ring/spin[rad/s]' % name)
+    return names
+
+
+def waveform_block(r, parts):
+    """The uniform samples of a :class:`ChunkResult` as a (samples, channels) array in the
+    order of :func:`waveform_channels`.
+    """
+    sel = np.flatnonzero(r.is_sample)
+    cols = [r.t[sel], r.phi[sel], r.speed[sel]]
+    for name, part in parts:
+        xy = (r.journal if part == 'journal' else r.ring)[name][sel]
+        cols += [xy[:, 0], xy[:, 1]]
+        if part == 'ring':
+            cols.append(r.ring_speed[name][sel])
+    return np.column_stack(cols)
+
+
 class SimCore:
     """Owns the model, the state and the time grid of the simulator."""
 
@@ -123,6 +150,15 @@ class SimCore:
     @property
     def ts(self):
         return self.model.time_scale
+
+    @property
+    def parts(self):
+        """The probes: [(probe, 'journal'), (probe, 'ring') for a floating ring bearing]."""
+        out = []
+        for i, b in enumerate(self.bearings):
+            out += [(self.probes[i], 'journal')] + \
+                ([(self.probes[i], 'ring')] if b.kind == 'floating_ring' else [])
+        return out
 
     def settle(self, duration):
         """Integrate ``duration`` s at the initial speed (transient before t = 0)."""

@@ -29,6 +29,7 @@ from visualization_msgs.msg import MarkerArray
 
 from turbo_rig.config.schema import SOLVER_METHODS
 from turbo_rig.ros import cdr, topics
+from turbo_rig.ros.sim_core import waveform_block, waveform_channels
 from turbo_rig.ros.common import (QuietEndpoints, declare, flush_publishers, missing_subscribers,
                                   node_list, resolve_config, run, unmatched)
 
@@ -207,28 +208,19 @@ class SimulatorNode(QuietEndpoints, Node):
         self.pub_markers = self.create_publisher(MarkerArray, topics.MARKERS, q)
         self._last_orbit = {}        # (bearing, part) -> (n, 2) m, the last revolution
         self.pub_pos, self.pub_orbit, self.pub_kp = {}, {}, {}
-        self.parts = []
-        for i, b in enumerate(c.bearings):
-            name = c.probes[i]
-            parts = ['journal'] + (['ring'] if b.kind == 'floating_ring' else [])
-            for part in parts:
-                key = (name, part)
-                self.parts.append(key)
-                self.pub_pos[key] = self.create_publisher(
-                    PointStamped, topics.probe_topic(name, part, 'position'), q)
-                self.pub_orbit[key] = self.create_publisher(
-                    PolygonStamped, topics.probe_topic(name, part, 'orbit'), topics.PER_REV)
-                self.pub_kp[key] = self.create_publisher(
-                    PointStamped, topics.probe_topic(name, part, 'keyphasor'), topics.PER_REV)
+        self.parts = c.parts
+        for key in self.parts:
+            self.pub_pos[key] = self.create_publisher(
+                PointStamped, topics.probe_topic(*key, 'position'), q)
+            self.pub_orbit[key] = self.create_publisher(
+                PolygonStamped, topics.probe_topic(*key, 'orbit'), topics.PER_REV)
+            self.pub_kp[key] = self.create_publisher(
+                PointStamped, topics.probe_topic(*key, 'keyphasor'), topics.PER_REV)
         self.pub_kp_block = self.create_publisher(Float64MultiArray, topics.KEYPHASORS,
                                                   topics.BLOCKS)
         self.kp_channels = ['t[s]'] + ['%s/%s/%s[m]' % (name, part, ax)
                                        for name, part in self.parts for ax in 'xy']
-        self.channels = ['t[s]', 'phi[rad]', 'speed[rad/s]']
-        for name, part in self.parts:
-            self.channels += ['%s/%s/x[m]' % (name, part), '%s/%s/y[m]' % (name, part)]
-            if part == 'ring':
-                self.channels.append('%s/ring/spin[rad/s]' % name)
+        self.channels = waveform_channels(self.parts)
 
     def _on_speed(self, msg):
         if msg.velocity:
@@ -545,13 +537,7 @@ class SimulatorNode(QuietEndpoints, Node):
         sel = np.flatnonzero(r.is_sample)
         # waveform block (uniform samples), labelled layout
         if sel.size:
-            cols = [r.t[sel], r.phi[sel], r.speed[sel]]
-            for name, part in self.parts:
-                xy = (r.journal if part == 'journal' else r.ring)[name][sel]
-                cols += [xy[:, 0], xy[:, 1]]
-                if part == 'ring':
-                    cols.append(r.ring_speed[name][sel])
-            block = np.column_stack(cols)
+            block = waveform_block(r, self.parts)
             if np.all(np.isfinite(block)):
                 msg = Float64MultiArray()
                 topics.waveform_layout(msg, block.shape[0], self.channels, c.fs)

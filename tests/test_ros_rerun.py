@@ -27,7 +27,7 @@ def _fill(view, n=30):
         view.speed(t, 'shaft', 300.0 + 10 * k)
         view.speed(t, 'setpoint', 300.0 + 10 * k)
         for b, p in PROBES:
-            view.orbit(t, b, p, 1e-5 * np.cos(th), 1e-5 * np.sin(th))
+            view.orbits(b, p, [t], [1e-5 * np.column_stack([np.cos(th), np.sin(th)])])
             view.poincare(t, b, p, 1e-5 * np.cos(0.4 * k), 1e-5 * np.sin(0.4 * k))
             view.spectrum(t, b, p, np.linspace(0, 2, 65), 1e-6 * np.abs(np.sin(np.arange(65))),
                           speed=300.0 + 10 * k)

@@ -175,7 +175,7 @@ class AnalyzerNode(QuietEndpoints, Node):
         self._kp_subs = [self.create_subscription(
             PointStamped, topics.probe_topic(*key, 'keyphasor'),
             lambda m, k=key: self._on_kp(k, m), topics.PER_REV) for key in self.parts]
-        self._kp_last = {}          # probe -> the last keyphasor times taken in (0.1 us)
+        self._kp_recent = {}        # probe -> the last keyphasor times taken in (0.1 us)
         # rerun orbits: one revolution of the waveform's samples, phi from 2 pi k to 2 pi
         # (k + 1); a revolution's samples wait here until the next one starts
         self._orbit_carry = {}
@@ -218,7 +218,7 @@ class AnalyzerNode(QuietEndpoints, Node):
         0.1 us: the per-probe topic and the block both had it) is skipped, and time may
         run backwards (a replay from the start).
         """
-        recent = self._kp_last.setdefault(key, collections.deque(maxlen=64))
+        recent = self._kp_recent.setdefault(key, collections.deque(maxlen=64))
         tick = int(round(t * 1e7))
         if tick in recent:
             return
@@ -362,7 +362,7 @@ class AnalyzerNode(QuietEndpoints, Node):
                                                           type(exc).__name__, exc))
             self.latency.append(time.monotonic() - w0)
         if self.view is not None:
-            self.view.flush()           # the block's time-series samples, one column each
+            self.view.flush()           # time series, one column each every few frames
         if self.core.t_seen is not None:
             self.pub_progress.publish(cdr.float64(self.core.t_seen))
         for sk in self.core.skips[seen:]:

@@ -69,7 +69,6 @@ class RigView:
         self.frame_period = float(frame_period)
         self._drawn = {}
         self._series = {}
-        self._series_sent = None        # sim time of the last flush that sent
         self._bar_orders = {}           # spectrum path -> the orders of its last bar chart
         self.max_order = float(max_order)
         # bearing -> (inner, outer) film clearance (m): circles and orbit bounds
@@ -223,12 +222,8 @@ class RigView:
         ``force``d (at close). The analyzer calls this after every block.
         """
         t_max = max((ts[-1] for ts, _ in self._series.values() if ts), default=None)
-        if t_max is None:
+        if t_max is None or not (self.due('series', None, t_max, WATERFALL_FRAMES) or force):
             return
-        if not force and self._series_sent is not None and \
-                t_max < self._series_sent + WATERFALL_FRAMES * self.frame_period - 1e-12:
-            return
-        self._series_sent = t_max
         for path, (times, values) in self._series.items():
             if times:
                 self.rec.send_columns(
@@ -236,24 +231,16 @@ class RigView:
                     columns=rr.Scalars.columns(scalars=np.asarray(values)))
         self._series = {}
 
-    def due(self, what, key, t):
+    def due(self, what, key, t, frames=1):
         """True (and the time noted) when ``what`` of probe ``key`` was last drawn at least
-        ``frame_period`` s of sim time before ``t`` (or never): the view's frame rate.
+        ``frames`` x ``frame_period`` s of sim time before ``t`` (or never): the view's
+        frame rate.
         """
         last = self._drawn.get((what, key))
-        if last is not None and t < last + self.frame_period - 1e-12:
+        if last is not None and t < last + frames * self.frame_period - 1e-12:
             return False
         self._drawn[(what, key)] = t
         return True
-
-    def orbit(self, t, bearing, part, x, y):
-        """One revolution of positions (m) -> line strip in micrometres."""
-        self._t(t)
-        pts = np.column_stack([np.asarray(x) * UM, -np.asarray(y) * UM])     # y up
-        self.rec.log('rig/%s/%s/orbit' % (bearing, part),
-                     rr.LineStrips2D([pts], colors=[self.colors.get((bearing, part),
-                                                                    PALETTE[0])],
-                                     radii=[0.15]))
 
     def orbits(self, bearing, part, times, strips):
         """The revolutions of one waveform block drawn together at the time of the last,
@@ -328,10 +315,8 @@ class RigView:
         del rows[:-20000]                  # a long run by hand: the latest windows
         # the growing image is re-logged every few rows (keeps the .rrd linear in length),
         # at most every WATERFALL_FRAMES frames (an image costs ~1 ms)
-        last = self._drawn.get(('waterfall', key))
-        if len(rows) % max(4, len(rows) // 10) == 0 and (
-                last is None or t >= last + WATERFALL_FRAMES * self.frame_period - 1e-12):
-            self._drawn[('waterfall', key)] = t
+        if len(rows) % max(4, len(rows) // 10) == 0 and \
+                self.due('waterfall', key, t, WATERFALL_FRAMES):
             self._log_waterfall(key)
         else:
             self._wf_dirty.add(key)

@@ -80,15 +80,7 @@ def waveform_layout(msg, n_samples, channels, sample_rate_hz):
     dim[0].label = ``samples@<fs>Hz``; dim[1].label = channel names joined by ``,``, each
     ``name[unit]``; data[i*n_channels + j] is sample i of channel j.
     """
-    from std_msgs.msg import MultiArrayDimension
-    nc = len(channels)
-    msg.layout.dim = [
-        MultiArrayDimension(label='samples@%.9gHz' % sample_rate_hz, size=n_samples,
-                            stride=n_samples * nc),
-        MultiArrayDimension(label=','.join(channels), size=nc, stride=nc),
-    ]
-    msg.layout.data_offset = 0
-    return msg
+    return table_layout(msg, 'samples@%.9gHz' % sample_rate_hz, n_samples, channels)
 
 
 def table_layout(msg, rows_label, n_rows, channels):
@@ -115,12 +107,8 @@ def parse_table(msg):
 
 def parse_waveform(msg):
     """Return ``(fs_hz, channel_names, data[n_samples, n_channels])`` of a waveform block."""
-    import numpy as np
-    d0, d1 = msg.layout.dim[0], msg.layout.dim[1]
-    fs = float(d0.label.split('@', 1)[1].rstrip('Hz'))
-    names = d1.label.split(',')
-    data = np.asarray(msg.data, dtype=float)[msg.layout.data_offset:]
-    return fs, names, data.reshape(d0.size, d1.size)
+    fs = float(msg.layout.dim[0].label.split('@', 1)[1].rstrip('Hz'))
+    return (fs,) + parse_table(msg)
 
 
 def labelled_array(msg, labels, values):
@@ -132,24 +120,10 @@ def labelled_array(msg, labels, values):
     return msg
 
 
-def spectrum_array(msg, orders, amplitudes):
-    """2 x n Float64MultiArray: row 0 order (x shaft speed), row 1 amplitude (m)."""
-    from std_msgs.msg import MultiArrayDimension
-    import array
-
-    import numpy as np
-    n = len(orders)
-    msg.layout.dim = [MultiArrayDimension(label='order,amplitude[m]', size=2, stride=2 * n),
-                      MultiArrayDimension(label='bins', size=n, stride=n)]
-    # an array('d') goes to the message without a Python float per element
-    msg.data = array.array('d', np.concatenate([np.asarray(orders, dtype=float).ravel(),
-                                                np.asarray(amplitudes, dtype=float).ravel()]
-                                               ).tobytes())
-    return msg
-
-
 def spectrum_cdr(orders, amplitudes):
-    """:func:`spectrum_array` as CDR bytes, to publish raw (no message object)."""
+    """A spectrum as the CDR bytes of a 2 x n Float64MultiArray (to publish raw): row 0 the
+    order (x shaft speed), row 1 the amplitude (m).
+    """
     import numpy as np
 
     from turbo_rig.ros import cdr

@@ -183,14 +183,13 @@ def unmatched(node, wanted, publishers):
     return out
 
 
-def wait_matched(node, wanted, publishers, timeout, stop=None):
-    """Block until :func:`unmatched` is empty, at most ``timeout`` s (wall), or until the
-    ``stop`` event is set; returns what is still unmatched (empty = ready).
+def wait_matched(node, wanted, publishers, timeout):
+    """Block until :func:`unmatched` is empty, at most ``timeout`` s (wall); returns what
+    is still unmatched (empty = ready).
     """
     end = time.monotonic() + timeout
     left = unmatched(node, wanted, publishers)
-    while left and time.monotonic() < end and node.context.ok() and \
-            not (stop is not None and stop.is_set()):
+    while left and time.monotonic() < end and node.context.ok():
         time.sleep(0.02)
         left = unmatched(node, wanted, publishers)
     return left

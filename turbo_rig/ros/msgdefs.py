@@ -234,21 +234,13 @@ def _slot_walker(t):
         vt = t.value_type
         if isinstance(vt, d.BasicType):
             esize = _SIZES[vt.typename]
-
-            def basic_seq(buf, pos, esize=esize):
-                pos += (-pos) % 4
-                (n,) = struct.unpack_from('<I', buf, 4 + pos)
-                pos += 4
-                if n:
-                    pos += (-pos) % min(esize, 8)
-                    pos += n * esize
-                return pos
-            return basic_seq
-        fixed = _uniform_struct(vt)
-        if fixed is not None:       # e.g. Point32[]: n elements of one size, no padding
+            fixed = esize, min(esize, 8)
+        else:                       # e.g. Point32[]: n elements of one size, no padding
+            fixed = _uniform_struct(vt)
+        if fixed is not None:
             size, align = fixed
 
-            def struct_seq(buf, pos, size=size, align=align):
+            def fixed_seq(buf, pos, size=size, align=align):
                 pos += (-pos) % 4
                 (n,) = struct.unpack_from('<I', buf, 4 + pos)
                 pos += 4
@@ -256,7 +248,7 @@ def _slot_walker(t):
                     pos += (-pos) % align
                     pos += n * size
                 return pos
-            return struct_seq
+            return fixed_seq
         elem = _slot_walker(vt)
 
         def seq(buf, pos):

@@ -29,9 +29,9 @@ from visualization_msgs.msg import MarkerArray
 
 from turbo_rig.config.schema import SOLVER_METHODS
 from turbo_rig.ros import cdr, topics
-from turbo_rig.ros.sim_core import waveform_block, waveform_channels
 from turbo_rig.ros.common import (QuietEndpoints, declare, flush_publishers, missing_subscribers,
                                   node_list, resolve_config, run, unmatched)
+from turbo_rig.ros.sim_core import waveform_block, waveform_channels
 
 OK, WARN, ERROR = b'\x00', b'\x01', b'\x02'
 # a setpoint stamped at most this far (s, sim time) ahead of the clock is a profile knot
@@ -548,7 +548,6 @@ class SimulatorNode(QuietEndpoints, Node):
         idx = np.rint(r.t * c.fs).astype(np.int64)
         insp = sel[(idx[sel] % self.decim) == 0]
         for i in insp:
-            stamp = topics.s_to_stamp(r.t[i], Clock().clock)
             sec, ns = cdr.stamp_parts(r.t[i])
             for key in self.parts:
                 xy = (r.journal if key[1] == 'journal' else r.ring)[key[0]][i]
@@ -556,7 +555,7 @@ class SimulatorNode(QuietEndpoints, Node):
                     self.pub_pos[key].publish(cdr.point_stamped(
                         sec, ns, topics.frame_id(*key), float(xy[0]), float(xy[1])))
             js = JointState()
-            js.header.stamp = stamp
+            js.header.stamp.sec, js.header.stamp.nanosec = sec, ns
             js.name = ['shaft'] + ['%s_ring' % p for p in r.ring_speed]
             vel = [float(r.speed[i])] + [float(v[i]) for v in r.ring_speed.values()]
             if np.all(np.isfinite(vel)):

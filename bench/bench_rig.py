@@ -177,9 +177,10 @@ def main():
     short = []
     for topic, nom in sorted(nominal.items()):
         exp = n_win if topic.startswith(topics.AN) else int(round(nom * T))
+        if topic in (topics.SPEEDS, topics.ECCENTRICITY) or topic.endswith('/position'):
+            exp += 1                # the inspection streams include t = 0
         n = s['topics'].get(topic, 0)
-        if n < exp - (1 if topic in (topics.SPEEDS, topics.ECCENTRICITY) or
-                      topic.endswith('/position') else 0):
+        if n < exp:
             short.append('%s %d of %d' % (topic, n, exp))
     lost = '; '.join(short) if short else 'none (every topic at its expected count)'
     print('\n  messages lost: %s' % lost)

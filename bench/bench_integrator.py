@@ -16,8 +16,10 @@ errors, and the real-time factor (simulated physical seconds per CPU second on o
 time scale m.time_scale), then the equal-accuracy real-time factor of the compiled BDF and
 its ratio to LSODA's, both from this run; and the same BDF in the chunks the rig and
 steady_state use (one revolution per call, warm-started and cold), and the rig's chunk
-stepper (SimCore: 20 ms chunks, 20 kHz dense output, keyphasor times, probe conversion).
-Also times the linear algebra of one step (Schur LU vs full LU vs numba's LAPACK solve).
+stepper (SimCore: 20 ms chunks, 20 kHz dense output, keyphasor times, probe conversion)
+over ``--simcore-chunks`` settled chunks at config/rig.yaml's tolerances and at the
+equal-accuracy ones. Also times the linear algebra of one step (Schur LU vs full LU vs
+numba's LAPACK solve).
 
 Run: ``.venv/bin/python bench/bench_integrator.py [--revs 50] [--settle 20]``
 """
@@ -104,6 +106,14 @@ def timed(fn, repeat=3):
     return best
 
 
+def _rig_tolerances():
+    """The simulator's (rtol, atol) in config/rig.yaml."""
+    import yaml
+    with open(os.path.join(HERE, '..', 'config', 'rig.yaml'), encoding='utf-8') as f:
+        sim = yaml.safe_load(f)['turbo_rig_simulator']['ros__parameters']
+    return float(sim['rtol']), float(sim['atol'])
+
+
 def start_state(n):
     """A deterministic start off the bearing centres (scaled units)."""
     return 1e-3 * np.sin(1.0 + np.arange(n))
@@ -119,6 +129,8 @@ def main(argv=None):
     ap.add_argument('--method', default='rodas5p')
     ap.add_argument('--accuracy', type=float, default=1e-5,
                     help='strobe error bound of the equal-accuracy comparison')
+    ap.add_argument('--simcore-chunks', type=int, default=25,
+                    help='settled 20 ms chunks timed in the SimCore rows')
     ap.add_argument('--metric', choices=('positions', 'states'), default='positions',
                     help='equal-accuracy error: displacements (units C_i + C_o) or all '
                          'scaled states')
@@ -232,21 +244,32 @@ def main(argv=None):
                   % ('BDF 1 rev/call %s %.1e' % ('warm' if warm else 'cold', rt), wall, cpu,
                      c_ls / cpu, w_ls / wall, nacc / a.revs, '', '', '', sim_seconds / cpu,
                      e_pos, e_all))
-        # the rig's chunk stepper at the rig's rtol and at the equal-accuracy rtol
-        for rt_sim in sorted({rt, 1e-7}, reverse=True):
+        # the rig's chunk stepper (SimCore: 20 ms chunks, 20 kHz dense output, keyphasor
+        # times, the contact event, probe conversion), at the rig's tolerances and at the
+        # equal-accuracy ones: a cold start and 5 chunks of settling untimed, then
+        # --simcore-chunks settled chunks as the rig runs them (the first chunks after a
+        # cold start cost up to twice as much: order 1, short steps)
+        rig_rt, rig_at = _rig_tolerances()
+        for rt_sim, at_sim in sorted({(rig_rt, rig_at), (rt, rt * 1e-2)}, reverse=True):
             def simcore():
                 c = SimCore(CONFIG, 20000.0, speed0=m.omega(a.omega_bar), rtol=rt_sim,
-                            atol=rt_sim * 1e-2, method='bdf')
+                            atol=at_sim, method='bdf')
                 c.y = y0.copy()
+                for _ in range(5):
+                    assert c.step(c.t + 0.02, c.speed, c.feed).status == 0
+                t_start, nst = c.t, 0
                 c0 = time.process_time()
-                while c.t < sim_seconds - 1e-9:
+                for _ in range(a.simcore_chunks):
                     r = c.step(c.t + 0.02, c.speed, c.feed)
                     assert r.status == 0, r.message
-                return time.process_time() - c0
-            cpu = min(simcore() for _ in range(2))
-            print('SimCore 20 ms chunks, 20 kHz, rtol %.1e: real-time factor %.2f (%.3f s '
-                  'CPU; integration plus probe conversion and ring speeds per sample)'
-                  % (rt_sim, sim_seconds / cpu, cpu))
+                    nst += r.nsteps
+                return time.process_time() - c0, c.t - t_start, nst
+            cpu, span, nst = min(simcore() for _ in range(2))
+            print('SimCore 20 ms chunks, 20 kHz, rtol %.1e atol %.0e%s: real-time factor '
+                  '%.2f (%d settled chunks, %.3f s CPU for %.2f s simulated, %.0f steps/rev)'
+                  % (rt_sim, at_sim, ' (config/rig.yaml)' if (rt_sim, at_sim) ==
+                     (rig_rt, rig_at) else '', span / cpu, a.simcore_chunks, cpu, span,
+                     nst / (span * m.omega(a.omega_bar) / (2 * np.pi))))
     last = compiled(methods[-1], a.rtol, a.atol)[0]
     print('max |strobe(compiled %s) - strobe(LSODA)| at rtol %g = %.2e (scaled)'
           % (methods[-1], a.rtol, np.max(np.abs(last.y - ls.y))))

@@ -1,0 +1,182 @@
+"""What sets the BDF's step count on the paper rotor at omega_bar 10 (issue 12, point 3).
+
+Measurement script behind docs/performance.md section 2b; it changes nothing in turbo_rig.
+Three parts, each on the paper rotor at omega_bar 10 (29,909 rpm), settled from rest, then
+10 revolutions timed (CPU, best of 2) at the rig's BDF tolerances (rtol 5e-7; atol rtol/50):
+
+1. steps per revolution against the shaft's Rayleigh damping ``beta`` (config 2e-6 s): if
+   the lightly damped shaft modes set the step, the count follows the damping;
+2. the order the BDF runs at (sampled every T/100 from a resumed state) and the
+   lightly damped modes of the Jacobian with their angle from the negative real axis
+   (BDF/NDF orders 3, 4, 5 are stable only inside about 86/80, 73/66, 52 degrees);
+3. a Craig-Bampton reduction of the shaft (prototype: ``rotor._flexible_map`` replaced in
+   this process only): the forced DOFs (journal and imbalance-disk x, y) kept physical,
+   optionally the wheels' tilts (a, b at nodes 1 and 6: their gyroscopics) too, plus the k
+   lowest fixed-interface modes; probe positions once per revolution against the full
+   model (units C_i + C_o), steps and CPU per revolution.
+
+Run: ``.venv/bin/python scripts/bdf_step_limit.py [--part 1 2 3]``
+"""
+import argparse
+import copy
+import os
+import time
+
+import numpy as np
+import scipy.linalg as sla
+
+import turbo_rig.model.rotor as rotor
+from turbo_rig.config import load_config
+from turbo_rig.model import build_model
+from turbo_rig.solvers import bdf
+from turbo_rig.solvers.integrate import bdf_state, integrate
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+CONFIG = os.path.join(HERE, '..', 'config', 'paper_turbocharger.yaml')
+RTOL = 5e-7
+OMEGA_BAR = 10.0
+_flexible_map = rotor._flexible_map
+REDUCTION = {}
+
+
+def _cb_map(z, M, K, forced):
+    """Craig-Bampton T (boundary DOFs, static constraint modes, k fixed-interface modes)."""
+    T0, labels, kinds = _flexible_map(z, M, K, forced)
+    if not REDUCTION:
+        return T0, labels, kinds
+    nf = 4 * len(z)
+    bset = set(forced)
+    for node0 in REDUCTION['tilts']:
+        bset.update((rotor.dof(node0, 'a'), rotor.dof(node0, 'b')))
+    bset = sorted(bset)
+    iset = [k for k in range(nf) if k not in bset]
+    Kii, Kib, Mii = K[np.ix_(iset, iset)], K[np.ix_(iset, bset)], M[np.ix_(iset, iset)]
+    psi = -np.linalg.solve(Kii, Kib)
+    _, phi = sla.eigh(Kii, Mii)
+    k = REDUCTION['k']
+    phi = phi[:, :k] / np.abs(phi[:, :k]).max(axis=0)
+    T = np.zeros((nf, len(bset) + k))
+    T[bset, np.arange(len(bset))] = 1.0
+    T[np.ix_(iset, np.arange(len(bset)))] = psi
+    T[np.ix_(iset, len(bset) + np.arange(k))] = phi
+    return (T, [labels[b] for b in bset] + ['mode%d' % j for j in range(k)],
+            [kinds[b] for b in bset] + ['translation'] * k)
+
+
+rotor._flexible_map = _cb_map
+
+
+def _model(beta=None, reduction=None):
+    cfg = copy.deepcopy(load_config(CONFIG))
+    if beta is not None:
+        cfg['shaft']['rayleigh_beta'] = beta
+    REDUCTION.clear()
+    REDUCTION.update(reduction or {})
+    m = build_model(cfg)
+    return m, m.system(omega_bar=OMEGA_BAR)
+
+
+def _settle(s, revs):
+    T = s.period(s.p)
+    st = integrate(s, np.zeros(s.n), T * np.arange(revs + 1), rtol=1e-9, atol=1e-11,
+                   method='bdf', event=False)
+    return st, T
+
+
+def _timed(s, y, t_eval):
+    best = None
+    for _ in range(2):
+        c0 = time.process_time()
+        tr = integrate(s, y, t_eval, rtol=RTOL, atol=RTOL / 50, method='bdf', event=False)
+        c = time.process_time() - c0
+        best = c if best is None else min(best, c)
+    return tr, best
+
+
+def part_damping():
+    print('1. steps per revolution against the shaft damping (rtol %g)' % RTOL)
+    print('   %-12s %9s %8s %13s %10s'
+          % ('beta [s]', 'steps/rev', 'LU/rev', 'CPU/rev [ms]', 'amplitude'))
+    for beta in (0.0, 1e-6, 2e-6, 4e-6, 1e-5, 4e-5):
+        _, s = _model(beta)
+        st, T = _settle(s, 20)
+        tr, c = _timed(s, st.y[-1], T * (20 + np.arange(11)))
+        print('   %-12s %9.0f %8.0f %13.3f %10.3f%s'
+              % ('%g' % beta, tr.naccept / 10, tr.nlu / 10, c / 10 * 1e3,
+                 np.abs(tr.y[:, :4]).max(), '   (config)' if beta == 2e-6 else ''))
+
+
+def part_modes():
+    m, s = _model()
+    st, T = _settle(s, 20)
+    y = st.y[-1]
+    state = bdf_state(s)
+    n_samples = 1000
+    tt = T * (20 + 10 * np.arange(n_samples + 1) / n_samples)
+    orders = []
+    for k in range(n_samples):
+        tr = integrate(s, y, tt[k:k + 2], rtol=RTOL, atol=RTOL / 50, method='bdf',
+                       event=False, land=False, state=state)
+        y = tr.y[-1]
+        orders.append(int(state.ws[bdf.W_ORDER]))
+    tr = integrate(s, st.y[-1], T * (20 + np.arange(11)), rtol=RTOL, atol=RTOL / 50,
+                   method='bdf', event=False)
+    h = 10 * T / tr.naccept
+    shares = ', '.join('%d: %.0f %%' % (o, 100 * orders.count(o) / n_samples)
+                       for o in sorted(set(orders)))
+    print('2. BDF order over 10 revolutions (share of %d samples): %s; mean step %.2e '
+          '(T / %.0f)' % (n_samples, shares, h, T / h))
+    J = s.J(0.0, st.y[-1])
+    lam = np.linalg.eigvals(J)
+    lam = lam[(lam.imag > 1.0)]
+    lam = lam[np.argsort(lam.imag)]
+    print('   oscillatory modes of the Jacobian (model units; angle from the negative real '
+          'axis; |lambda h| at the mean step):')
+    for v in lam:
+        ang = np.degrees(np.arctan2(v.imag, -v.real))
+        print('   %9.1f %+9.1fi  angle %5.1f deg  damping ratio %.3f  |lambda h| %.2f'
+              % (v.real, v.imag, ang, -v.real / abs(v), abs(v) * h))
+
+
+def part_reduction():
+    print('3. Craig-Bampton shaft (boundary: journal and imbalance-disk x, y [+ wheel tilts]) '
+          'against the full model, 40 revolutions from rest')
+    print('   %-28s %6s %9s %13s %s'
+          % ('shaft model', 'states', 'steps/rev', 'CPU/rev [ms]',
+             'probe error at revolution 10 / 20 / 30 / 40'))
+    ref = None
+    for red in (None, dict(k=2, tilts=()), dict(k=4, tilts=()), dict(k=8, tilts=()),
+                dict(k=2, tilts=(0, 5)), dict(k=4, tilts=(0, 5)), dict(k=6, tilts=(0, 5))):
+        m, s = _model(reduction=red)
+        st, T = _settle(s, 40)
+        tr, c = _timed(s, st.y[-11], T * (30 + np.arange(11)))
+        rows = []
+        for b in range(len(m.bearings)):
+            rows += list(m.journal_position(st.y, b)) + list(m.ring_position(st.y, b))
+        for node in (1, 6):
+            rows += list(m.disk_position(st.y, node))
+        phys = np.array(rows) / m.length_scale
+        name = 'full (24 shaft DOFs)' if red is None else '%d boundary + %d modes' % (
+            8 + 2 * len(red['tilts']), red['k'])
+        if ref is None:
+            ref, err = phys, ''
+        else:
+            d = np.abs(phys - ref)
+            err = ' / '.join('%.1e' % d[:, r].max() for r in (10, 20, 30, 40))
+        print('   %-28s %6d %9.0f %13.3f %s'
+              % (name, s.n, tr.naccept / 10, c / 10 * 1e3, err))
+    print('   (probe amplitude %.2f; units C_i + C_o)' % np.abs(ref).max())
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--part', type=int, nargs='*', default=[1, 2, 3])
+    a = ap.parse_args(argv)
+    for k in a.part:
+        {1: part_damping, 2: part_modes, 3: part_reduction}[k]()
+    print('load average %.2f %.2f %.2f (2 cores shared)' % os.getloadavg())
+    return 0
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

@@ -9,13 +9,15 @@ Three parts, each on the paper rotor at omega_bar 10 (29,909 rpm), settled from 
 2. the order the BDF runs at (sampled every T/100 from a resumed state) and the
    lightly damped modes of the Jacobian with their angle from the negative real axis
    (BDF/NDF orders 3, 4, 5 are stable only inside about 86/80, 73/66, 52 degrees);
-3. a Craig-Bampton reduction of the shaft (prototype: ``rotor._flexible_map`` replaced in
+3. the cost of one step by parts: the same run with the rhs, then the Jacobian, called
+   twice per evaluation (compiled wrappers), against the plain one (medians of 7);
+4. a Craig-Bampton reduction of the shaft (prototype: ``rotor._flexible_map`` replaced in
    this process only): the forced DOFs (journal and imbalance-disk x, y) kept physical,
    optionally the wheels' tilts (a, b at nodes 1 and 6: their gyroscopics) too, plus the k
    lowest fixed-interface modes; probe positions once per revolution against the full
    model (units C_i + C_o), steps and CPU per revolution.
 
-Run: ``.venv/bin/python scripts/bdf_step_limit.py [--part 1 2 3]``
+Run: ``.venv/bin/python scripts/bdf_step_limit.py [--part 1 2 3 4]``
 """
 import argparse
 import copy
@@ -138,8 +140,61 @@ def part_modes():
               % (v.real, v.imag, ang, -v.real / abs(v), abs(v) * h))
 
 
+def part_step_cost():
+    import dataclasses
+
+    import numba as nb
+
+    from turbo_rig.solvers.signatures import JAC_SIG, RHS_SIG
+    _, s = _model()
+    f0, j0 = s.rhs, s.jac
+
+    @nb.njit(RHS_SIG)
+    def rhs1(t, y, p, out):
+        f0(t, y, p, out)
+
+    @nb.njit(RHS_SIG)
+    def rhs2(t, y, p, out):
+        f0(t, y, p, out)
+        f0(t, y, p, out)
+
+    @nb.njit(JAC_SIG)
+    def jac1(t, y, p, J):
+        j0(t, y, p, J)
+
+    @nb.njit(JAC_SIG)
+    def jac2(t, y, p, J):
+        j0(t, y, p, J)
+        j0(t, y, p, J)
+
+    st, T = _settle(s, 20)
+    tt = T * (20 + np.arange(31))
+    variants = {'plain': (rhs1, jac1), 'rhs twice': (rhs2, jac1), 'jac twice': (rhs1, jac2)}
+    systems = {k: dataclasses.replace(s, rhs=f, jac=j) for k, (f, j) in variants.items()}
+    cpu = {k: [] for k in systems}
+    for ss in systems.values():
+        integrate(ss, st.y[-1], tt[:3], rtol=RTOL, atol=RTOL / 50, method='bdf', event=False)
+    for _ in range(7):
+        for k, ss in systems.items():
+            c0 = time.process_time()
+            tr = integrate(ss, st.y[-1], tt, rtol=RTOL, atol=RTOL / 50, method='bdf',
+                           event=False)
+            cpu[k].append(time.process_time() - c0)
+    med = {k: float(np.median(v)) for k, v in cpu.items()}
+    step = med['plain'] / tr.naccept
+    t_rhs = (med['rhs twice'] - med['plain']) / tr.nfev
+    t_jac = (med['jac twice'] - med['plain']) / tr.njev
+    print('3. one step %.2f us (30 revolutions, %d steps, %.2f rhs and %.2f Jacobians per '
+          'step): rhs %.2f us per call (%.0f %% of the step), Jacobian %.2f us per call '
+          '(%.0f %%), the rest (LU, solves, vector work) %.0f %%'
+          % (1e6 * step, tr.naccept, tr.nfev / tr.naccept, tr.njev / tr.naccept, 1e6 * t_rhs,
+             100 * t_rhs * tr.nfev / med['plain'], 1e6 * t_jac,
+             100 * t_jac * tr.njev / med['plain'],
+             100 - 100 * (t_rhs * tr.nfev + t_jac * tr.njev) / med['plain']))
+
+
 def part_reduction():
-    print('3. Craig-Bampton shaft (boundary: journal and imbalance-disk x, y [+ wheel tilts]) '
+    print('4. Craig-Bampton shaft (boundary: journal and imbalance-disk x, y [+ wheel tilts]) '
           'against the full model, 40 revolutions from rest')
     print('   %-28s %6s %9s %13s %s'
           % ('shaft model', 'states', 'steps/rev', 'CPU/rev [ms]',
@@ -170,10 +225,10 @@ def part_reduction():
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument('--part', type=int, nargs='*', default=[1, 2, 3])
+    ap.add_argument('--part', type=int, nargs='*', default=[1, 2, 3, 4])
     a = ap.parse_args(argv)
     for k in a.part:
-        {1: part_damping, 2: part_modes, 3: part_reduction}[k]()
+        {1: part_damping, 2: part_modes, 3: part_step_cost, 4: part_reduction}[k]()
     print('load average %.2f %.2f %.2f (2 cores shared)' % os.getloadavg())
     return 0
 

@@ -15,7 +15,8 @@ Three parts, each on the paper rotor at omega_bar 10 (29,909 rpm), settled from 
    this process only): the forced DOFs (journal and imbalance-disk x, y) kept physical,
    optionally the wheels' tilts (a, b at nodes 1 and 6: their gyroscopics) too, plus the k
    lowest fixed-interface modes; probe positions once per revolution against the full
-   model (units C_i + C_o), steps and CPU per revolution.
+   model (units C_i + C_o), steps and CPU per revolution; and with the error control on
+   the modal coordinates loosened (their atol times 10 ... 1e4).
 
 Run: ``.venv/bin/python scripts/bdf_step_limit.py [--part 1 2 3 4]``
 """
@@ -193,33 +194,65 @@ def part_step_cost():
              100 - 100 * (t_rhs * tr.nfev + t_jac * tr.njev) / med['plain']))
 
 
+def _probes(m, Y):
+    """Journal, ring and wheel centres (x, y) of states Y, units C_i + C_o (rows)."""
+    rows = []
+    for b in range(len(m.bearings)):
+        rows += list(m.journal_position(Y, b)) + list(m.ring_position(Y, b))
+    for node in (1, 6):
+        rows += list(m.disk_position(Y, node))
+    return np.array(rows) / m.length_scale
+
+
+def _atol(m, s, rtol, modal_factor):
+    """atol rtol/50 on every state, times ``modal_factor`` on the modal coordinates."""
+    atol = np.full(s.n, rtol / 50)
+    k = REDUCTION.get('k', 0)
+    for j in range(m.nr - k, m.nr):
+        atol[j] *= modal_factor
+        atol[m.nq + j] *= modal_factor
+    return atol
+
+
 def part_reduction():
     print('4. Craig-Bampton shaft (boundary: journal and imbalance-disk x, y [+ wheel tilts]) '
-          'against the full model, 40 revolutions from rest')
-    print('   %-28s %6s %9s %13s %s'
-          % ('shaft model', 'states', 'steps/rev', 'CPU/rev [ms]',
-             'probe error at revolution 10 / 20 / 30 / 40'))
+          'against the full model, 40 revolutions from rest; "model error": both at rtol '
+          '1e-9; "run error": the reduced model at the timed tolerances against the full '
+          'model at 1e-9; "modal atol": the factor on atol of the modal coordinates')
+    print('   %-28s %6s %6s %6s %9s %13s %-31s %s'
+          % ('shaft model', 'states', 'rtol', 'modal', 'steps/rev', 'CPU/rev [ms]',
+             'model error, rev 10/20/30/40', 'run error, rev 10/20/30/40'))
     ref = None
-    for red in (None, dict(k=2, tilts=()), dict(k=4, tilts=()), dict(k=8, tilts=()),
-                dict(k=2, tilts=(0, 5)), dict(k=4, tilts=(0, 5)), dict(k=6, tilts=(0, 5))):
+    cases = [(None, RTOL, 1.0)] + [(dict(k=k, tilts=()), RTOL, 1.0) for k in (2, 4, 8)] + \
+        [(dict(k=k, tilts=(0, 5)), RTOL, 1.0) for k in (2, 4, 6)] + \
+        [(dict(k=2, tilts=(0, 5)), RTOL, f) for f in (10.0, 100.0, 1e4)] + \
+        [(dict(k=2, tilts=(0, 5)), 3e-7, 1e4), (dict(k=4, tilts=(0, 5)), RTOL, 1e4)]
+    for red, rtol, factor in cases:
         m, s = _model(reduction=red)
         st, T = _settle(s, 40)
-        tr, c = _timed(s, st.y[-11], T * (30 + np.arange(11)))
-        rows = []
-        for b in range(len(m.bearings)):
-            rows += list(m.journal_position(st.y, b)) + list(m.ring_position(st.y, b))
-        for node in (1, 6):
-            rows += list(m.disk_position(st.y, node))
-        phys = np.array(rows) / m.length_scale
+        atol = _atol(m, s, rtol, factor)
+        best = None
+        for _ in range(2):
+            c0 = time.process_time()
+            tr = integrate(s, st.y[-11], T * (30 + np.arange(11)), rtol=rtol, atol=atol,
+                           method='bdf', event=False)
+            c = time.process_time() - c0
+            best = c if best is None else min(best, c)
+        run = integrate(s, np.zeros(s.n), T * np.arange(41), rtol=rtol, atol=atol,
+                        method='bdf', event=False)
+        phys = _probes(m, st.y)
         name = 'full (24 shaft DOFs)' if red is None else '%d boundary + %d modes' % (
             8 + 2 * len(red['tilts']), red['k'])
         if ref is None:
-            ref, err = phys, ''
-        else:
-            d = np.abs(phys - ref)
-            err = ' / '.join('%.1e' % d[:, r].max() for r in (10, 20, 30, 40))
-        print('   %-28s %6d %9.0f %13.3f %s'
-              % (name, s.n, tr.naccept / 10, c / 10 * 1e3, err))
+            ref = phys
+        pick = [10, 20, 30, 40]
+        model_err = '-' if red is None else ' / '.join(
+            '%.1e' % e for e in np.abs(phys - ref)[:, pick].max(axis=0))
+        run_err = ' / '.join('%.1e' % e for e in
+                             np.abs(_probes(m, run.y) - ref)[:, pick].max(axis=0))
+        print('   %-28s %6d %6.0e %6g %9.0f %13.3f %-31s %s'
+              % (name, s.n, rtol, factor, tr.naccept / 10, best / 10 * 1e3, model_err,
+                 run_err))
     print('   (probe amplitude %.2f; units C_i + C_o)' % np.abs(ref).max())
 
 

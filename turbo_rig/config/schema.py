@@ -359,6 +359,13 @@ SCHEMA = Obj({
         'mass_model': Str(choices=('lumped', 'consistent'), default='lumped'),
         'rayleigh_alpha': Num(lo=0.0, hi=1e6, unit='1/s', default=0.0),
         'rayleigh_beta': Num(lo=0.0, hi=1.0, unit='s', default=0.0),
+        # Craig-Bampton reduction of the flexible shaft (turbo_rig.model.rotor): bearing
+        # (x, y) and disk (x, y, a, b) DOFs kept, plus the `modes` lowest fixed-interface
+        # modes; the modal coordinates' atol is multiplied by modal_atol_factor
+        'reduction': Obj({
+            'modes': Int(lo=0, hi=800),
+            'modal_atol_factor': Num(lo=1.0, hi=1e8, default=1e4, unit='(dimensionless)'),
+        }, required=('modes',), default=None),
     }, required=('youngs_modulus', 'density')),
     'segments': List(SEGMENT, default=None),
     'disks': List(DISK, default=[], max_len=100),

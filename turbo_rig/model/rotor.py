@@ -6,6 +6,9 @@ q_r relate to them by ``q = T q_r``:
 - flexible rotor: T = I, unless some DOFs carry no inertia at all; those are condensed
   statically (Guyan), which is exact for DOFs that carry no applied force. A massless DOF
   that carries a bearing force is refused with a clear message (no singular-matrix crash).
+- reduced flexible rotor (``shaft.reduction``): :func:`craig_bampton_map`, the bearing and
+  disk DOFs kept physical, the rest of the shaft in static constraint modes and its lowest
+  fixed-interface modes (coordinates ``mode1``, ... of kind 'modal', in metres);
 - rigid rotor (``shaft.rigid: true``): four coordinates (x_c, a, y_c, b) of the axis at the
   mass centre: x_i = x_c + (z_i - z_c) a, a_i = a (same in y, b). Its shaft inertia is the
   exact rigid-body one (consistent segment matrices) whatever ``shaft.mass_model`` says.
@@ -15,6 +18,7 @@ Matrices are in SI (kg, kg m^2, N/m, N s/m). Shaft damping is Rayleigh: C = alph
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.linalg import eigh
 
 from turbo_rig.config.errors import ConfigError
 from turbo_rig.model.elements import IA, IB, IX, IY, Disk, ShaftSegment
@@ -96,8 +100,18 @@ def assemble(cfg):
         node0 = names[imb['disk']]['node'] - 1
         forced.update((dof(node0, 'x'), dof(node0, 'y')))
 
+    reduction = shaft.get('reduction')
     if shaft['rigid']:
+        if reduction is not None:
+            raise ConfigError('shaft.reduction', 'a rigid rotor has no shaft modes to reduce',
+                              'no reduction, or shaft.rigid: false')
         T, labels, kinds = _rigid_map(z, M)
+    elif reduction is not None:
+        boundary = set(forced)
+        for d in cfg['disks']:      # the disks' tilts carry rotary inertia and gyroscopics
+            node0 = d['node'] - 1
+            boundary.update(dof(node0, w) for w in DOF_NAMES)
+        T, labels, kinds = craig_bampton_map(z, M, K, boundary, reduction['modes'])
     else:
         T, labels, kinds = _flexible_map(z, M, K, forced)
     Mr = T.T @ M @ T
@@ -162,6 +176,45 @@ def _flexible_map(z, M, K, forced):
     return T, [labels[k] for k in keep], [kinds[k] for k in keep]
 
 
+def craig_bampton_map(z, M, K, boundary, n_modes):
+    """T of a Craig-Bampton reduction: the ``boundary`` DOFs kept as coordinates, the other
+    (interior) DOFs as the static constraint modes of the boundary plus the ``n_modes``
+    lowest fixed-interface modes (boundary clamped), each scaled to a largest interior
+    translation of 1 (its coordinate is then in metres, kind 'modal').
+
+    Exact for static loads on the boundary DOFs; the interior's dynamics are kept up to the
+    ``n_modes``-th fixed-interface frequency (a Ritz basis: the reduced frequencies lie
+    above the full ones). Needs inertia on every interior DOF.
+    """
+    nf = 4 * len(z)
+    labels = ['%s%d' % (DOF_NAMES[k % 4], k // 4 + 1) for k in range(nf)]
+    kinds = ['translation' if DOF_NAMES[k % 4] in 'xy' else 'slope' for k in range(nf)]
+    bset = sorted(boundary)
+    iset = [k for k in range(nf) if k not in boundary]
+    if not 0 <= n_modes <= len(iset):
+        raise ConfigError('shaft.reduction.modes', '%d modes asked for, the shaft has %d '
+                          'interior DOFs (not at a bearing or disk)' % (n_modes, len(iset)),
+                          'an integer in [0, %d]' % len(iset))
+    T = np.zeros((nf, len(bset) + n_modes))
+    T[bset, np.arange(len(bset))] = 1.0
+    if iset:
+        Mii = M[np.ix_(iset, iset)]
+        scale = max(np.abs(np.diag(M)).max(), 1e-300)
+        massless = [labels[k] for k, row in zip(iset, Mii) if np.abs(row).max() <= 1e-14 * scale]
+        if massless:
+            raise ConfigError('shaft.reduction', 'interior DOFs %s have no inertia'
+                              % ', '.join(massless), 'shaft.density > 0, or no reduction')
+        Kii = K[np.ix_(iset, iset)]
+        T[np.ix_(iset, np.arange(len(bset)))] = -np.linalg.solve(Kii, K[np.ix_(iset, bset)])
+        if n_modes:
+            _, phi = eigh(Kii, Mii, subset_by_index=[0, n_modes - 1])
+            trans = np.array([kinds[k] == 'translation' for k in iset])
+            phi = phi / np.abs(phi[trans]).max(axis=0)
+            T[np.ix_(iset, len(bset) + np.arange(n_modes))] = phi
+    return (T, [labels[k] for k in bset] + ['mode%d' % (j + 1) for j in range(n_modes)],
+            [kinds[k] for k in bset] + ['modal'] * n_modes)
+
+
 def _check_mass(Mr, labels):
     w = np.linalg.eigvalsh(0.5 * (Mr + Mr.T))
     if w.min() <= 1e-12 * max(w.max(), 1e-300):
@@ -169,4 +222,4 @@ def _check_mass(Mr, labels):
                           % ', '.join(labels), 'positive inertia on every kept coordinate')
 
 
-__all__ = ['RotorMatrices', 'assemble', 'dof', 'IX', 'IA', 'IY', 'IB']
+__all__ = ['RotorMatrices', 'assemble', 'craig_bampton_map', 'dof', 'IX', 'IA', 'IY', 'IB']

@@ -120,8 +120,10 @@ class RotorModel:
         span = float(z[-1] - z[0]) if len(z) > 1 else 0.0
         lref = cfg['scales']['slope_length'] or (span if span > 0 else 0.1)
         self.slope_length = float(lref)
-        self.S = np.array([self.length_scale if k == 'translation'
-                           else self.length_scale / lref for k in self.rotor.kinds])
+        # translations and modal coordinates (modes scaled to a largest translation of 1)
+        # in units of the length scale, slopes in units of length scale / slope length
+        self.S = np.array([self.length_scale / lref if k == 'slope' else self.length_scale
+                           for k in self.rotor.kinds])
 
     def omega_bar(self, omega):
         """Dimensionless speed omega_bar = Omega sqrt(L / g_ref) for Omega in rad/s."""
@@ -485,7 +487,24 @@ class RotorModel:
         return System(rhs=crhs.rhs, jac=crhs.jac, p=p, n=self.n_states,
                       event=crhs.contact_event, param_index=self.param_index,
                       period=lambda pp, k=k: 2.0 * np.pi / pp[k] if pp[k] > 0 else None,
-                      scales=self.state_scales(), names=list(self.names))
+                      scales=self.state_scales(), names=list(self.names),
+                      atol_scale=self.atol_scale())
+
+    def atol_scale(self):
+        """Per-state factor on the integrators' atol: ``shaft.reduction.modal_atol_factor``
+        on the modal coordinates of a reduced shaft and their rates, else None (1 on every
+        state). The modal coordinates are interior shaft motion no probe shows; the error
+        control then acts on what the rig observes (bearing, disk and ring coordinates),
+        see docs/performance.md 2b.
+        """
+        red = self.cfg['shaft'].get('reduction')
+        modal = [i for i, k in enumerate(self.rotor.kinds) if k == 'modal']
+        if red is None or not modal or red['modal_atol_factor'] == 1.0:
+            return None
+        a = np.ones(self.n_states)
+        for i in modal:
+            a[i] = a[self.nq + i] = red['modal_atol_factor']
+        return a
 
     @staticmethod
     def _profile(p, slot_o, slot_n, t_knots, values, what, lo, hi):

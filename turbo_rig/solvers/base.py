@@ -26,6 +26,8 @@ class System:
     period : optional ``callable(p) -> T`` giving the forcing period (None: autonomous).
     scales : optional per-state scale used to report physical values (info only).
     names : optional state names.
+    atol_scale : optional per-state factor the integrators apply to ``atol`` (None: 1);
+        see :meth:`atol_vector`.
     """
 
     rhs: Callable
@@ -37,6 +39,18 @@ class System:
     period: Optional[Callable] = None
     scales: Optional[np.ndarray] = None
     names: Optional[list] = None
+    atol_scale: Optional[np.ndarray] = None
+
+    def atol_vector(self, atol):
+        """``atol`` (scalar or per state) broadcast to the n states, times ``atol_scale``;
+        raises ValueError unless every entry is > 0.
+        """
+        a = np.broadcast_to(np.asarray(atol, dtype=float), (self.n,)).copy()
+        if self.atol_scale is not None:
+            a *= self.atol_scale
+        if not np.all(a > 0.0):
+            raise ValueError('atol must be > 0')
+        return np.ascontiguousarray(a)
 
     def f(self, t, y, p=None):
         """Evaluate the right-hand side from Python (allocates)."""
@@ -59,7 +73,7 @@ class System:
         p = self.p.copy()
         p[k] = value
         return System(self.rhs, self.jac, p, self.n, self.event, dict(self.param_index),
-                      self.period, self.scales, self.names)
+                      self.period, self.scales, self.names, self.atol_scale)
 
 
 @dataclass

@@ -10,9 +10,10 @@ error control and the variational scheme are described in
 
 Tolerances are applied exactly as in scipy: a step is accepted when the RMS over the states
 of ``err_i / (atol_i + rtol * max(|y_old_i|, |y_new_i|))`` is <= 1 (states are the system's
-own, i.e. scaled, units; ``atol`` a scalar or one value per state). With variational
-equations, the same norm over the entries of [Phi | dY/dp] (row i scaled by ``atol_i``)
-must also be <= 1.
+own, i.e. scaled, units; ``atol`` a scalar or one value per state, times the system's
+``atol_scale`` where it has one, :meth:`~turbo_rig.solvers.base.System.atol_vector`).
+With variational equations, the same norm over the entries of [Phi | dY/dp] (row i
+scaled by ``atol_i``) must also be <= 1.
 
 :func:`turbo_rig.solvers.reference.flow_scipy` has the same signature as :func:`flow`, so
 shooting/continuation code can take either one as an argument.
@@ -85,13 +86,6 @@ def _check_max_order(max_order):
     if not 1 <= k <= bdf.MAX_ORDER:
         raise ValueError('max_order must be in 1..%d' % bdf.MAX_ORDER)
     return k
-
-
-def _atol_vec(atol, n):
-    a = np.broadcast_to(np.asarray(atol, dtype=float), (n,)).copy()
-    if np.any(a <= 0.0):
-        raise ValueError('atol must be > 0')
-    return np.ascontiguousarray(a)
 
 
 def _check_tol(rtol):
@@ -217,7 +211,7 @@ def integrate(system, y0, t_eval, rtol=1e-6, atol=1e-8, h0=None, max_steps=DEFAU
     if y0.shape != (n,):
         raise ValueError('y0 must have shape (%d,)' % n)
     rtol = _check_tol(rtol)
-    atol = _atol_vec(atol, n)
+    atol = system.atol_vector(atol)
     ev, use_ev = _event_fn(system, event)
     tscale = max(1.0, float(np.max(np.abs(t_eval))))
     ev_tol = 1e-12 * tscale if event_tol is None else float(event_tol)
@@ -311,7 +305,7 @@ def flow(system, y0, t0, T, variational=False, param=None, rtol=FLOW_RTOL, atol=
     if k >= 0:
         dp = default_param_step(system.p[k]) if param_step is None else float(param_step)
     rtol = _check_tol(rtol)
-    atolv = _atol_vec(atol, n)
+    atolv = system.atol_vector(atol)
     ev, use_ev = _event_fn(system, event)
     t_eval = np.array([t0, t0 + T])
     yout = np.full((2, n), np.nan)

@@ -130,7 +130,8 @@ def integrate_scipy(system, y0, t_eval, method='LSODA', rtol=1e-6, atol=1e-8, h0
     t_eval = np.asarray(t_eval, dtype=float)
     w = _Counted(system)
     y0 = np.asarray(y0, dtype=float)
-    solver = _make_solver(method, w.f, t_eval[0], y0, t_eval[-1], rtol, atol, w.jac, h0)
+    solver = _make_solver(method, w.f, t_eval[0], y0, t_eval[-1], rtol,
+                          system.atol_vector(atol), w.jac, h0)
     ev = resolve_event(system, event)
     g = None if ev is None else (lambda t, y: ev(float(t), np.ascontiguousarray(y), w.p))
     k, Y, status, msg, tev, yev, nsteps = _drive(solver, t_eval, g, w.n, max_steps)
@@ -158,7 +159,7 @@ def flow_scipy(system, y0, t0, T, variational=False, param=None, rtol=FLOW_RTOL,
     variational = bool(variational) or k >= 0
     m = (n + (1 if k >= 0 else 0)) if variational else 0
     w = _Counted(system)
-    atolv = np.broadcast_to(np.asarray(atol, dtype=float), (n,))
+    atolv = system.atol_vector(atol)
     dp = 0.0
     if k >= 0:
         dp = default_param_step(system.p[k]) if param_step is None else float(param_step)

@@ -7,10 +7,12 @@ the contact event is off in the timed runs (scipy would call it from Python ever
 Two views: (1) every solver at the same rtol 1e-6, atol 1e-8 (scaled states); (2) equal
 accuracy: every solver at the loosest rtol of a grid whose stroboscopic samples are within
 ``--accuracy`` (1e-5) of a compiled rtol 1e-11 reference. The error is measured on what the
-rig shows, the rotor and ring displacements once per revolution, in units of C_i + C_o
-(the length scale; slopes in units of (C_i + C_o) / span), ``--metric positions``; the
-maximum over all scaled states (velocities included, the criterion before issue 12) is
-printed beside it and is selected by ``--metric states``. Prints CPU and wall times, the
+rig shows, once per revolution in units of C_i + C_o: the journal, ring and wheel centres
+(x, y), ``--metric positions``; ``--metric displacements`` takes every displacement state
+instead (interior shaft nodes and slopes too, slopes in units of (C_i + C_o) / span: the
+criterion of 2026-12-20 to 12-23, the same rtol on the full model), and the maximum over all
+scaled states (velocities included, the criterion before issue 12) is printed beside it
+and is selected by ``--metric states``. Prints CPU and wall times, the
 ratio to LSODA at rtol 1e-6, steps, rhs calls, LUs and Jacobians per revolution, both
 errors, and the real-time factor (simulated physical seconds per CPU second on one core,
 time scale m.time_scale), then the equal-accuracy real-time factor of the compiled BDF and
@@ -21,9 +23,14 @@ over ``--simcore-chunks`` settled chunks at config/rig.yaml's tolerances and at 
 equal-accuracy ones. Also times the linear algebra of one step (Schur LU vs full LU vs
 numba's LAPACK solve).
 
-Run: ``.venv/bin/python bench/bench_integrator.py [--revs 50] [--settle 20]``
+``--reduction MODES`` runs every row on the Craig-Bampton shaft (``shaft.reduction``: the
+bearing and disk DOFs kept, MODES fixed-interface modes) and prints its model error against
+the full beam; the equal-accuracy rows are then against the reduced model's own reference.
+
+Run: ``.venv/bin/python bench/bench_integrator.py [--revs 50] [--settle 20] [--reduction 2]``
 """
 import argparse
+import copy
 import os
 import time
 
@@ -114,6 +121,32 @@ def _rig_tolerances():
     return float(sim['rtol']), float(sim['atol'])
 
 
+def _probes(m, Y):
+    """Journal, ring and wheel centres (x, y) of states Y in units of C_i + C_o."""
+    rows = []
+    for b in range(len(m.bearings)):
+        rows += list(m.journal_position(Y, b)) + list(m.ring_position(Y, b))
+    for d in m.cfg['disks']:
+        rows += list(m.disk_position(Y, d['node']))
+    return np.array(rows) / m.length_scale
+
+
+def reduction_error(cfg, omega_bar, revs=40):
+    """Largest once-per-revolution probe difference (units C_i + C_o) of the model of
+    ``cfg`` against the same config without ``shaft.reduction``, from rest."""
+    full = copy.deepcopy(cfg)
+    full['shaft']['reduction'] = None
+    out = []
+    for c in (cfg, load_config(full)):
+        m = build_model(c)
+        s = m.system(omega_bar=omega_bar)
+        T = s.period(s.p)
+        tr = integrate(s, np.zeros(s.n), T * np.arange(revs + 1), rtol=1e-9, atol=1e-11,
+                       method='bdf', event=False)
+        out.append(_probes(m, tr.y))
+    return float(np.abs(out[0] - out[1]).max())
+
+
 def start_state(n):
     """A deterministic start off the bearing centres (scaled units)."""
     return 1e-3 * np.sin(1.0 + np.arange(n))
@@ -129,19 +162,36 @@ def main(argv=None):
     ap.add_argument('--method', default='rodas5p')
     ap.add_argument('--accuracy', type=float, default=1e-5,
                     help='strobe error bound of the equal-accuracy comparison')
+    ap.add_argument('--reduction', type=int, default=None, metavar='MODES',
+                    help='run every row on the Craig-Bampton shaft with MODES modes '
+                         '(shaft.reduction) and print its model error')
     ap.add_argument('--simcore-chunks', type=int, default=25,
                     help='settled 20 ms chunks timed in the SimCore rows')
-    ap.add_argument('--metric', choices=('positions', 'states'), default='positions',
-                    help='equal-accuracy error: displacements (units C_i + C_o) or all '
-                         'scaled states')
+    ap.add_argument('--metric', choices=('positions', 'displacements', 'states'),
+                    default='positions',
+                    help='equal-accuracy error: journal, ring and wheel centres, every '
+                         'displacement state (units C_i + C_o), or all scaled states')
     a = ap.parse_args(argv)
 
-    m = build_model(load_config(CONFIG))
+    cfg = load_config(CONFIG)
+    if a.reduction is not None:
+        cfg = copy.deepcopy(cfg)
+        cfg['shaft']['reduction'] = {'modes': a.reduction}
+        cfg = load_config(cfg)
+    m = build_model(cfg)
     s = m.system(omega_bar=a.omega_bar)
     T = s.period(s.p)
     rpm = m.omega(a.omega_bar) * 60.0 / (2.0 * np.pi)
-    print('paper rotor: n = %d states, omega_bar = %g (%.0f rpm), T = %.4f (scaled), '
-          'time scale %.4g s' % (s.n, a.omega_bar, rpm, T, m.time_scale))
+    print('paper rotor%s: n = %d states, omega_bar = %g (%.0f rpm), T = %.4f (scaled), '
+          'time scale %.4g s' % ('' if a.reduction is None else
+                                 ' with a Craig-Bampton shaft (%d modes, modal atol x %g)'
+                                 % (a.reduction, cfg['shaft']['reduction']
+                                    ['modal_atol_factor']),
+                                 s.n, a.omega_bar, rpm, T, m.time_scale))
+    if a.reduction is not None:
+        print('model error of the reduction: %.2e of C_i + C_o (journal, ring and wheel '
+              'centres once per revolution, 40 revolutions from rest at rtol 1e-9, against '
+              'the full model)' % reduction_error(cfg, a.omega_bar))
     # warm-up (compilation / cache load) and settling, not timed
     integrate(s, start_state(s.n), [0.0, T], rtol=a.rtol, atol=a.atol, method=a.method)
     st = integrate(s, start_state(s.n), T * np.arange(a.settle + 1), rtol=1e-8, atol=1e-10)
@@ -171,21 +221,24 @@ def main(argv=None):
           'revolution)' % (a.revs, a.settle, sim_seconds, 1e3 * sim_seconds / a.revs))
     print('times: best of 3 by CPU time of this process; "x LSODA" = CPU-time ratio to '
           'LSODA at rtol %g (wall-time ratio in brackets); "err pos" = max |q(kT) - '
-          'q_ref(kT)| over the %d samples of the displacements (units C_i + C_o), "err all" '
-          'the same over all scaled states; reference compiled Rodas5P rtol 1e-11'
-          % (a.rtol, a.revs + 1))
+          'q_ref(kT)| over the %d samples of %s (units C_i + C_o), "err all" the same '
+          'over all scaled states; reference compiled Rodas5P rtol 1e-11'
+          % (a.rtol, a.revs + 1, 'every displacement state' if a.metric != 'positions'
+             else 'the journal, ring and wheel centres'))
     hdr = '%-30s %8s %8s %15s %9s %8s %7s %7s %11s %9s %9s'
     print(hdr % ('solver', 'wall [s]', 'cpu [s]', 'x LSODA', 'steps/rev', 'rhs/rev',
                  'LU/rev', 'jac/rev', 'real-time x', 'err pos', 'err all'))
     fmt = '%-30s %8.3f %8.3f %6.2f (%6.2f) %9.1f %8.0f %7.1f %7.1f %11.4f %9.2e %9.2e'
     nq = m.nq
+    ref_probes = _probes(m, ref.y)
 
     def errors(y):
-        return (float(np.max(np.abs(y[:, :nq] - ref.y[:, :nq]))),
-                float(np.max(np.abs(y - ref.y))))
+        pos = np.abs(_probes(m, y) - ref_probes) if a.metric == 'positions' else \
+            np.abs(y[:, :nq] - ref.y[:, :nq])
+        return float(np.max(pos)), float(np.max(np.abs(y - ref.y)))
 
     def error(y):
-        return errors(y)[0 if a.metric == 'positions' else 1]
+        return errors(y)[1 if a.metric == 'states' else 0]
 
     def row(name, tr, wall, cpu):
         assert tr.status == 0, tr.message
@@ -202,7 +255,7 @@ def main(argv=None):
     # equal accuracy: each solver at the loosest rtol of its grid (atol = rtol / 100) whose
     # stroboscopic samples are within --accuracy of the reference
     print('-- equal accuracy: loosest rtol (atol = rtol/100) with err %s <= %g'
-          % ('pos' if a.metric == 'positions' else 'all', a.accuracy))
+          % ('all' if a.metric == 'states' else 'pos', a.accuracy))
     grids = {'rodas5p': (1e-5, 5e-6, 3e-6, 2e-6, 1e-6, 5e-7, 2e-7),
              'rodas4': (3e-6, 2e-6, 1e-6, 5e-7, 2e-7, 1e-7, 5e-8),
              'bdf': (3e-6, 2e-6, 1.5e-6, 1e-6, 7e-7, 5e-7, 3e-7, 2e-7, 1e-7, 5e-8, 2e-8),
@@ -222,7 +275,7 @@ def main(argv=None):
         print('SIMULATOR REAL-TIME FACTOR at equal accuracy (err %s <= %g, one core, this '
               'run): compiled BDF %.2f, scipy LSODA %.2f on the same compiled model: '
               'ratio %.2f'
-              % ('pos' if a.metric == 'positions' else 'all', a.accuracy, rtf_eq['bdf'],
+              % ('all' if a.metric == 'states' else 'pos', a.accuracy, rtf_eq['bdf'],
                  rtf_eq['LSODA'], rtf_eq['bdf'] / rtf_eq['LSODA']))
     if 'bdf' in rt_eq:
         # the chunks the rig's simulator and steady_state integrate: one revolution per call
@@ -252,7 +305,7 @@ def main(argv=None):
         rig_rt, rig_at = _rig_tolerances()
         for rt_sim, at_sim in sorted({(rig_rt, rig_at), (rt, rt * 1e-2)}, reverse=True):
             def simcore():
-                c = SimCore(CONFIG, 20000.0, speed0=m.omega(a.omega_bar), rtol=rt_sim,
+                c = SimCore(cfg, 20000.0, speed0=m.omega(a.omega_bar), rtol=rt_sim,
                             atol=at_sim, method='bdf')
                 c.y = y0.copy()
                 for _ in range(5):

@@ -3,6 +3,7 @@ against their nominal rates, latency simulation -> analyzer output, CPU per node
 the real-time factor reached by the whole rig.
 
     python bench/bench_rig.py [--rpm 30000] [--duration 0.3] [--rtf 0] [--out DIR]
+                              [--reduction MODES]
 
 Runs ``turbo-rig rig`` (all nodes as separate processes, recorder included), samples each
 node's CPU time from /proc while it runs, and reads the rates and latencies back from the
@@ -67,7 +68,10 @@ class CpuSampler(threading.Thread):
         return {n: b[n] - a[n] for n in b if n in a}
 
 
-def simulator_core_alone(rpm, waveform_rate, chunks=10):
+PAPER = os.path.join(os.path.dirname(HERE), 'config', 'paper_turbocharger.yaml')
+
+
+def simulator_core_alone(rpm, waveform_rate, chunks=10, config=PAPER):
     """Baseline of this run: CPU seconds per simulated second of the simulator's chunk
     stepper alone (no ROS), at the rig's tolerances (config/rig.yaml) and speed.
     """
@@ -75,9 +79,8 @@ def simulator_core_alone(rpm, waveform_rate, chunks=10):
     with open(os.path.join(os.path.dirname(HERE), 'config', 'rig.yaml')) as f:
         p = yaml.safe_load(f)['turbo_rig_simulator']['ros__parameters']
     w = rpm * 2 * np.pi / 60
-    core = SimCore(os.path.join(os.path.dirname(HERE), 'config', 'paper_turbocharger.yaml'),
-                   waveform_rate, speed0=w, rtol=float(p['rtol']), atol=float(p['atol']),
-                   method=p['method'])
+    core = SimCore(config, waveform_rate, speed0=w, rtol=float(p['rtol']),
+                   atol=float(p['atol']), method=p['method'])
     dt = float(p['chunk'])
     core.settle(0.05)
     for _ in range(3):
@@ -95,9 +98,21 @@ def main():
     ap.add_argument('--rtf', type=float, default=0.0, help='real_time_factor (0 = max)')
     ap.add_argument('--waveform-rate', type=float, default=20000.0)
     ap.add_argument('--out', default=None, help='run directory (default: a temp dir)')
+    ap.add_argument('--reduction', type=int, default=None, metavar='MODES',
+                    help='the paper rotor with a Craig-Bampton shaft of MODES modes '
+                         '(shaft.reduction; no prediction then: it would be computed)')
     a = ap.parse_args()
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     tmp = tempfile.mkdtemp(prefix='bench_rig_')
+    config = PAPER
+    if a.reduction is not None:
+        with open(PAPER, encoding='utf-8') as f:
+            data = yaml.safe_load(f)
+        data['name'] = 'paper_turbocharger_cb%d' % a.reduction
+        data['shaft']['reduction'] = {'modes': a.reduction}
+        config = os.path.join(tmp, data['name'] + '.yaml')
+        with open(config, 'w', encoding='utf-8') as f:
+            yaml.safe_dump(data, f)
     out = a.out or os.path.join(tmp, 'run')
     prof = os.path.join(tmp, 'profile_bench.yaml')
     with open(prof, 'w') as f:
@@ -105,16 +120,18 @@ def main():
                                     'start': {'speed': a.rpm},
                                     'segments': [{'type': 'dwell', 'duration': a.duration}]}},
                        f)
-    base0 = simulator_core_alone(a.rpm, a.waveform_rate)
+    base0 = simulator_core_alone(a.rpm, a.waveform_rate, config=config)
     sampler = CpuSampler(os.path.join(os.path.abspath(out), 'params.yaml'))
     sampler.start()
     t0 = time.monotonic()
-    s = run_rig('rig.yaml', out=out, profile=prof, rtf=a.rtf,
-                set_params=['simulator.waveform_rate:=%g' % a.waveform_rate])
+    # a model config runs with config/rig.yaml's parameters (turbo-rig rig CONFIG)
+    s = run_rig('rig.yaml' if a.reduction is None else config, out=out, profile=prof,
+                rtf=a.rtf, set_params=['simulator.waveform_rate:=%g' % a.waveform_rate],
+                prediction=a.reduction is None)
     wall = time.monotonic() - t0
     sampler.stop.set()
     sampler.join()
-    base = 0.5 * (base0 + simulator_core_alone(a.rpm, a.waveform_rate))
+    base = 0.5 * (base0 + simulator_core_alone(a.rpm, a.waveform_rate, config=config))
 
     with open(os.path.join(out, 'params.yaml')) as f:
         params = yaml.safe_load(f)

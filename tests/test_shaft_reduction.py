@@ -144,3 +144,38 @@ def test_bad_reductions_are_one_line_errors():
     with pytest.raises(ConfigError) as e:
         build_model(_cfg(2, density=0.0))
     assert e.value.field == 'shaft.reduction' and 'no inertia' in str(e.value)
+
+
+def test_periodic_orbit_and_floquet_multipliers_match_the_full_model():
+    """The synchronous orbit at omega_bar 6.1 (two multipliers at |mu| 0.997, just below the
+    Neimark-Sacker point at 6.175) by shooting on both models: orbit within 1e-6 and the
+    four largest |mu| within 1e-5 (measured 2e-8 and 2e-7; the located onsets of omega_bar
+    5.5..7 agree to 2e-5, docs/performance.md 2c)."""
+    from turbo_rig.solvers.floquet import multipliers
+    from turbo_rig.solvers.integrate import flow
+    from turbo_rig.solvers.shooting import shoot
+    out = []
+    for cfg in (load_config(CONFIG), _cfg(2)):
+        m = build_model(cfg)
+        s = m.system(omega_bar=6.1)
+        T = s.period(s.p)
+        st = integrate(s, np.zeros(s.n), T * np.arange(61), rtol=1e-8, atol=1e-10,
+                       method='bdf', event=False)
+        orb = shoot(s, st.y[-1], flow, flow_kw=dict(rtol=1e-9, atol=1e-11))
+        assert orb.converged, orb.message
+        mu = np.sort(np.abs(multipliers(orb.phi)))[::-1][:4]
+        out.append((_probe_state(m, orb.u), mu))
+    (p_full, mu_full), (p_red, mu_red) = out
+    assert np.abs(p_red - p_full).max() < 1e-6
+    assert np.abs(mu_red - mu_full).max() < 1e-5
+    assert 0.99 < mu_full[0] < 1.0
+
+
+def _probe_state(m, y):
+    """Journal, ring and wheel centres of one state, units C_i + C_o."""
+    rows = []
+    for b in range(len(m.bearings)):
+        rows += list(m.journal_position(y, b)) + list(m.ring_position(y, b))
+    for node in (1, 6):
+        rows += list(m.disk_position(y, node))
+    return np.array(rows) / m.length_scale

@@ -133,7 +133,8 @@ def _probes(m, Y):
 
 def reduction_error(cfg, omega_bar, revs=40):
     """Largest once-per-revolution probe difference (units C_i + C_o) of the model of
-    ``cfg`` against the same config without ``shaft.reduction``, from rest."""
+    ``cfg`` against the same config without ``shaft.reduction``, from rest.
+    """
     full = copy.deepcopy(cfg)
     full['shaft']['reduction'] = None
     out = []

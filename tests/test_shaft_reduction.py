@@ -52,7 +52,8 @@ def test_kept_dofs_are_the_bearing_and_disk_dofs_plus_modes():
 
 def test_static_loads_on_kept_dofs_are_exact():
     """Forces and a moment at the bearings and a wheel: the reduced static deflection of
-    every global DOF equals the full one (to rounding; 1e-14 measured, bound 1e-11)."""
+    every global DOF equals the full one (to rounding; 1e-14 measured, bound 1e-11).
+    """
     cfg = _cfg(2)
     full, red = assemble(load_config(CONFIG)), assemble(cfg)
     K = _supported(cfg, full)
@@ -69,7 +70,8 @@ def test_frequencies_bound_the_full_ones_from_above_and_converge(modes):
     """Rayleigh-Ritz: every reduced frequency of the supported, non-rotating shaft lies
     above the full one of the same rank; the lowest eight (four bending pairs) agree to
     4e-5 with no modes (static condensation, measured 3.3e-5) and to 1e-6 with two or
-    four (measured 5e-7, 3.4e-7)."""
+    four (measured 5e-7, 3.4e-7).
+    """
     cfg = _cfg(modes)
     full, red = assemble(load_config(CONFIG)), assemble(cfg)
     K = _supported(cfg, full)
@@ -86,8 +88,10 @@ def test_run_up_from_rest_matches_the_full_model():
     """Paper rotor at omega_bar 10 from rest, 40 revolutions at rtol 1e-9: journal, ring
     and wheel centres once per revolution. Two modes: 3.3e-6 of C_i + C_o measured (the
     model error); the bound is the rig's once-per-revolution budget, 1e-5. Without the
-    wheels' tilts kept (4 modes, journal and wheel translations only) it was 3.7e-4, and no
-    modes at all give 1e-3 here: the test tells a reduction that misses dynamics."""
+    wheels' tilts kept (4 modes, journal and wheel translations only) it was 3.7e-4; no modes
+    (static condensation) give 2.7e-4 and one mode 1.6e-4, so the test tells a reduction that
+    misses dynamics (its check on no modes: above 1e-4).
+    """
     def probes(cfg):
         m = build_model(cfg)
         s = m.system(omega_bar=10.0)
@@ -150,7 +154,8 @@ def test_periodic_orbit_and_floquet_multipliers_match_the_full_model():
     """The synchronous orbit at omega_bar 6.1 (two multipliers at |mu| 0.997, just below the
     Neimark-Sacker point at 6.175) by shooting on both models: orbit within 1e-6 and the
     four largest |mu| within 1e-5 (measured 2e-8 and 2e-7; the located onsets of omega_bar
-    5.5..7 agree to 2e-5, docs/performance.md 2c)."""
+    5.5..7 agree to 2e-5, docs/performance.md 2c).
+    """
     from turbo_rig.solvers.floquet import multipliers
     from turbo_rig.solvers.integrate import flow
     from turbo_rig.solvers.shooting import shoot

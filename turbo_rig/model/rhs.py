@@ -191,16 +191,30 @@ def _linear_coeffs(p, b0, omega):
 
 
 @nb.njit(cache=True, fastmath=FM)
-def _linear_rotor(AKt, ACt, gsp, w, y, nr, nq, out):
+def _linear_rotor(AKt, ACt, AGt, gsp, w, y, nr, nq, out):
     """out[nq + i] -= (AK q + (AC + w AG) v)_i for the rotor rows (q = y[:nr], v = y[nq:]).
 
     ``AKt``, ``ACt``, ``AGt`` are the transposed matrices: the products run as column
     updates over contiguous rows of the transposes (vectorised, no horizontal sums; ~2.5x
     faster than row dot products for 24 coordinates, and faster than visiting only the
     band of nonzeros). The gyroscopic term from the nonzeros of AG in ``gsp`` (count, then
-    (row, column, value) triples: one per tilt coordinate with polar inertia).
+    (row, column, value) triples: one per tilt coordinate with polar inertia on a beam),
+    or, when AG has more than 2 nr nonzeros (a reduced shaft, whose modal coordinates
+    couple to the tilts: 196 of 196 on the paper rotor's), in the dense column updates
+    (0.95 -> 0.5 us per rhs there).
     """
     acc = out[nq:nq + nr]
+    if int(gsp[0]) > 2 * nr:
+        for j in range(nr):
+            qj = y[j]
+            vj = y[nq + j]
+            wvj = w * vj
+            a = AKt[j]
+            c = ACt[j]
+            g = AGt[j]
+            for i in range(nr):
+                acc[i] -= a[i] * qj + c[i] * vj + g[i] * wvj
+        return
     for j in range(nr):
         qj = y[j]
         vj = y[nq + j]
@@ -236,7 +250,8 @@ def rhs(t, y, p, out):
         out[i] = vq[i]
         acc[i] = lf * gq[i]
     # linear rotor
-    _linear_rotor(AKt, ACt, gsp, w, y, nr, nq, out)
+    AGt = p[int(p[L.H_O_AG]):int(p[L.H_O_AG]) + nr * nr].reshape((nr, nr))
+    _linear_rotor(AKt, ACt, AGt, gsp, w, y, nr, nq, out)
     # imbalance
     oi = int(p[L.H_O_IMB])
     ni = int(p[L.H_N_IMB])

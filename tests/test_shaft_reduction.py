@@ -184,3 +184,20 @@ def _probe_state(m, y):
     for node in (1, 6):
         rows += list(m.disk_position(y, node))
     return np.array(rows) / m.length_scale
+
+
+def test_compiled_rhs_equals_the_numpy_si_model_on_the_reduced_shaft():
+    """The compiled rhs (dense gyroscopic path: 196 nonzeros of AG) against the plain-numpy
+    SI implementation on the same reduced coordinates (as tests/test_rhs_crosscheck.py
+    does for the beams).
+    """
+    from turbo_rig.model.rhs_numpy import NumpyRotor
+    m = build_model(_cfg(2))
+    wbar, fp = 6.5, 1.2e5
+    s = m.system(omega_bar=wbar, feed_pressure=fp)
+    ref = NumpyRotor(m, m.omega(wbar), fp)
+    rng = np.random.default_rng(3)
+    for t in (0.0, 0.41, 2.3):
+        y = rng.normal(scale=0.03, size=s.n)
+        a, b = s.f(t, y), ref.rhs_scaled(t, y)
+        np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-9 * np.abs(b).max())

@@ -201,7 +201,7 @@ def _linear_rotor(AKt, ACt, AGt, gsp, w, y, nr, nq, out):
     (row, column, value) triples: one per tilt coordinate with polar inertia on a beam),
     or, when AG has more than 2 nr nonzeros (a reduced shaft, whose modal coordinates
     couple to the tilts: 196 of 196 on the paper rotor's), in the dense column updates
-    (0.95 -> 0.5 us per rhs there).
+    (0.95 -> 0.65 us per rhs there).
     """
     acc = out[nq:nq + nr]
     if int(gsp[0]) > 2 * nr:

@@ -495,7 +495,7 @@ class RotorModel:
         on the modal coordinates of a reduced shaft and their rates, else None (1 on every
         state). The modal coordinates are interior shaft motion no probe shows; the error
         control then acts on what the rig observes (bearing, disk and ring coordinates),
-        see docs/performance.md 2b.
+        see docs/performance.md 2b and 2c.
         """
         red = self.cfg['shaft'].get('reduction')
         modal = [i for i, k in enumerate(self.rotor.kinds) if k == 'modal']

@@ -201,3 +201,27 @@ def test_compiled_rhs_equals_the_numpy_si_model_on_the_reduced_shaft():
         y = rng.normal(scale=0.03, size=s.n)
         a, b = s.f(t, y), ref.rhs_scaled(t, y)
         np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-9 * np.abs(b).max())
+
+
+def test_rig_reduction_derives_the_model_config(tmp_path, capsys):
+    """``turbo-rig rig --reduction MODES``: the model config with shaft.reduction set and
+    the rest as written (the rig writes it into the run directory); a bad MODES is refused
+    in one line naming --reduction and its range, before any node or folder exists.
+    """
+    from turbo_rig.cli import main
+    from turbo_rig.config.load import load_yaml
+    from turbo_rig.ros.rig import reduced_model
+    raw = load_yaml(CONFIG)
+    data = reduced_model(CONFIG, 2)
+    assert data['shaft']['reduction'] == {'modes': 2}
+    assert data['name'] == raw['name'] + '_reduced2'
+    assert {k: v for k, v in data.items() if k not in ('shaft', 'name')} == \
+        {k: v for k, v in raw.items() if k not in ('shaft', 'name')}
+    assert {k: v for k, v in data['shaft'].items() if k != 'reduction'} == raw['shaft']
+    assert build_model(load_config(data)).n_states == 36
+    for bad, allowed in (('99', '[0, 12]'), ('-1', '[0, 800]')):
+        out = tmp_path / ('run' + bad)
+        assert main(['rig', '--reduction', bad, '--out', str(out)]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and '--reduction' in err[0] and allowed in err[0], err
+        assert not out.exists()

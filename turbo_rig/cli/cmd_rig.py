@@ -42,6 +42,11 @@ def register(subparsers):
                    help='wall seconds to wait for the prediction after the run; past them it '
                    'goes on in the background and the next run reads it from the cache '
                    '(default 120)')
+    p.add_argument('--reduction', type=int, metavar='MODES',
+                   help='run the model with a Craig-Bampton shaft of MODES modes '
+                   '(shaft.reduction: the bearing and disk DOFs kept, about 1.4-2x less CPU '
+                   'for the paper rotor with 2, within 3.4e-6 of C_i + C_o of the full beam; '
+                   'docs/model.md); the derived config is written into the run directory')
     p.add_argument('--verbose', action='store_true', help='echo every node log line')
     p.add_argument('--json', action='store_true', help='print the summary as JSON')
     p.set_defaults(func=run)
@@ -135,13 +140,19 @@ def run(args):
     if args.manual and args.profile:
         raise ConfigError('--manual', 'drives by hand; --profile sets a schedule',
                           'one of --manual, --profile')
+    if args.reduction is not None:
+        from turbo_rig.ros.rig import read_rig_file, reduced_model
+        try:
+            reduced_model(read_rig_file(args.config)[2], args.reduction)
+        except ConfigError as exc:
+            raise ConfigError('--reduction', exc.problem, exc.allowed) from None
     profile = 'profile_manual.yaml' if args.manual else args.profile
     s = run_rig(args.config, out=args.out, profile=profile, rtf=args.rtf,
                 rerun_port=args.rerun_port, timeout=args.timeout, set_params=args.set,
                 verbose=args.verbose, domain_id=args.domain_id, network=args.network,
                 prediction=not (args.no_prediction
                                 or os.environ.get('TURBO_RIG_NO_PREDICTION') == '1'),
-                prediction_wait=args.prediction_wait)
+                prediction_wait=args.prediction_wait, reduction=args.reduction)
     if args.json:
         dump_json(s)
     else:

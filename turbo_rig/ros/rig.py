@@ -129,6 +129,22 @@ def read_rig_file(path):
     return path, data, resolve_config(model, 'config', base=os.path.dirname(path))
 
 
+def reduced_model(model_cfg, modes):
+    """The model config YAML at ``model_cfg`` as a mapping with ``shaft.reduction.modes``
+    set (the Craig-Bampton shaft, docs/model.md) and ``_reduced<modes>`` added to its name;
+    validated by building the model (a bad ``modes`` is a one-line ConfigError).
+    """
+    from turbo_rig.config import load_config
+    from turbo_rig.config.load import load_yaml
+    from turbo_rig.model import build_model
+    data = load_yaml(model_cfg, field='config')
+    shaft = dict(data.get('shaft') or {})
+    shaft['reduction'] = dict(shaft.get('reduction') or {}, modes=modes)
+    data = dict(data, shaft=shaft, name='%s_reduced%d' % (data.get('name', 'rotor'), modes))
+    build_model(load_config(data))
+    return data
+
+
 def _param(params, node, name, default=None):
     for key in ('turbo_rig_' + node, '/turbo_rig_' + node, '/**'):
         v = (params.get(key, {}) or {}).get('ros__parameters', {}) or {}
@@ -139,8 +155,12 @@ def _param(params, node, name, default=None):
 
 def run_rig(config, out=None, profile=None, rtf=None, rerun_port=0, timeout=0.0,
             set_params=(), verbose=False, domain_id=None, log=None, network=False,
-            prediction=True, prediction_wait=120.0):
+            prediction=True, prediction_wait=120.0, reduction=None):
     """Run the whole rig; returns a summary dict (see :func:`summarise`).
+
+    ``reduction``: run the model with a Craig-Bampton shaft of that many modes
+    (:func:`reduced_model`; the derived config is written into the run directory and
+    attached to the bag).
 
     DDS stays on loopback (:func:`turbo_rig.ros.network.dds_env`) unless ``network``.
     ``prediction``: compute (or read from the cache) the located onsets of the model over
@@ -164,6 +184,10 @@ def run_rig(config, out=None, profile=None, rtf=None, rerun_port=0, timeout=0.0,
         raise ConfigError('--out', 'exists already: %s' % out, 'a new directory')
     name = os.path.basename(out)
     rrd = os.path.join(out, name + '.rrd')
+    reduced = None
+    if reduction is not None:
+        reduced = reduced_model(model_cfg, int(reduction))
+        model_cfg = os.path.join(out, reduced['name'] + '.yaml')
     from turbo_rig.ros.network import dds_env
     env = os.environ.copy()
     dds = dds_env(env, network)
@@ -214,6 +238,11 @@ def run_rig(config, out=None, profile=None, rtf=None, rerun_port=0, timeout=0.0,
                     sec[name] = value
             put(None, name, value)
     os.makedirs(out)
+    if reduced is not None:
+        with open(model_cfg, 'w', encoding='utf-8') as f:
+            f.write('# %s with a Craig-Bampton shaft (turbo-rig rig --reduction)\n'
+                    % os.path.basename(read_rig_file(config)[2]))
+            yaml.safe_dump(reduced, f, default_flow_style=False, sort_keys=False)
     with open(params_file, 'w', encoding='utf-8') as f:
         f.write('# effective parameters of this run (from %s and the command line)\n'
                 % rig_file)

@@ -122,13 +122,8 @@ def _rig_tolerances():
 
 
 def _probes(m, Y):
-    """Journal, ring and wheel centres (x, y) of states Y in units of C_i + C_o."""
-    rows = []
-    for b in range(len(m.bearings)):
-        rows += list(m.journal_position(Y, b)) + list(m.ring_position(Y, b))
-    for d in m.cfg['disks']:
-        rows += list(m.disk_position(Y, d['node']))
-    return np.array(rows) / m.length_scale
+    """Journal, ring and wheel centres of states Y in units of C_i + C_o."""
+    return m.centres(Y) / m.length_scale
 
 
 def reduction_error(cfg, omega_bar, revs=40):

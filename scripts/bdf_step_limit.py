@@ -196,12 +196,7 @@ def part_step_cost():
 
 def _probes(m, Y):
     """Journal, ring and wheel centres (x, y) of states Y, units C_i + C_o (rows)."""
-    rows = []
-    for b in range(len(m.bearings)):
-        rows += list(m.journal_position(Y, b)) + list(m.ring_position(Y, b))
-    for node in (1, 6):
-        rows += list(m.disk_position(Y, node))
-    return np.array(rows) / m.length_scale
+    return m.centres(Y) / m.length_scale
 
 
 def _atol(m, s, rtol, modal_factor):

@@ -4,7 +4,8 @@ Independent answers: static loads on the kept (boundary) DOFs are reproduced exa
 static constraint modes are the exact static response); the reduced frequencies bound the
 full ones from above (Rayleigh-Ritz) and converge to them; the paper rotor's run-up from
 rest matches the full model's within the rig's once-per-revolution budget; the modal
-coordinates' atol factor acts on those states only.
+coordinates' atol factor acts on those states only. The compiled rhs against the
+plain-numpy SI model on the reduced coordinates: tests/test_rhs_crosscheck.py.
 """
 import copy
 
@@ -99,12 +100,7 @@ def test_run_up_from_rest_matches_the_full_model():
         tr = integrate(s, np.zeros(s.n), T * np.arange(41), rtol=1e-9, atol=1e-11,
                        method='bdf', event=False)
         assert tr.status == 0
-        rows = []
-        for b in range(len(m.bearings)):
-            rows += list(m.journal_position(tr.y, b)) + list(m.ring_position(tr.y, b))
-        for node in (1, 6):
-            rows += list(m.disk_position(tr.y, node))
-        return np.array(rows) / m.length_scale
+        return m.centres(tr.y) / m.length_scale
     ref = probes(load_config(CONFIG))
     err = np.abs(probes(_cfg(2)) - ref).max()
     assert err < 1e-5, err
@@ -169,38 +165,11 @@ def test_periodic_orbit_and_floquet_multipliers_match_the_full_model():
         orb = shoot(s, st.y[-1], flow, flow_kw=dict(rtol=1e-9, atol=1e-11))
         assert orb.converged, orb.message
         mu = np.sort(np.abs(multipliers(orb.phi)))[::-1][:4]
-        out.append((_probe_state(m, orb.u), mu))
+        out.append((m.centres(orb.u) / m.length_scale, mu))
     (p_full, mu_full), (p_red, mu_red) = out
     assert np.abs(p_red - p_full).max() < 1e-6
     assert np.abs(mu_red - mu_full).max() < 1e-5
     assert 0.99 < mu_full[0] < 1.0
-
-
-def _probe_state(m, y):
-    """Journal, ring and wheel centres of one state, units C_i + C_o."""
-    rows = []
-    for b in range(len(m.bearings)):
-        rows += list(m.journal_position(y, b)) + list(m.ring_position(y, b))
-    for node in (1, 6):
-        rows += list(m.disk_position(y, node))
-    return np.array(rows) / m.length_scale
-
-
-def test_compiled_rhs_equals_the_numpy_si_model_on_the_reduced_shaft():
-    """The compiled rhs (dense gyroscopic path: 196 nonzeros of AG) against the plain-numpy
-    SI implementation on the same reduced coordinates (as tests/test_rhs_crosscheck.py
-    does for the beams).
-    """
-    from turbo_rig.model.rhs_numpy import NumpyRotor
-    m = build_model(_cfg(2))
-    wbar, fp = 6.5, 1.2e5
-    s = m.system(omega_bar=wbar, feed_pressure=fp)
-    ref = NumpyRotor(m, m.omega(wbar), fp)
-    rng = np.random.default_rng(3)
-    for t in (0.0, 0.41, 2.3):
-        y = rng.normal(scale=0.03, size=s.n)
-        a, b = s.f(t, y), ref.rhs_scaled(t, y)
-        np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-9 * np.abs(b).max())
 
 
 def test_rig_reduction_derives_the_model_config(tmp_path, capsys):

@@ -640,6 +640,22 @@ class RotorModel:
         y = np.asarray(y)
         return y[..., i] * self.length_scale, y[..., j] * self.length_scale
 
+    def centres(self, y):
+        """Journal and ring centres of every bearing, then every disk centre, for state(s)
+        ``y``: rows (x, y) in metres, shape (2 (2 n_bearings + n_disks),) + y.shape[:-1]
+        (a plain bearing's ring rows are left out). What the rig's probes and wheels show:
+        the common ground on which models of different coordinates (a beam and its reduced
+        shaft) are compared.
+        """
+        rows = []
+        for b, info in enumerate(self.bearings):
+            rows += list(self.journal_position(y, b))
+            if info.ring_state >= 0:
+                rows += list(self.ring_position(y, b))
+        for d in self.cfg['disks']:
+            rows += list(self.disk_position(y, d['node']))
+        return np.array(rows)
+
     def disk_position(self, y, node):
         """Centre (x, y) in metres of 1-based ``node``."""
         y = np.asarray(y)

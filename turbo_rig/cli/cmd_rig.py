@@ -140,12 +140,6 @@ def run(args):
     if args.manual and args.profile:
         raise ConfigError('--manual', 'drives by hand; --profile sets a schedule',
                           'one of --manual, --profile')
-    if args.reduction is not None:
-        from turbo_rig.ros.rig import read_rig_file, reduced_model
-        try:
-            reduced_model(read_rig_file(args.config)[2], args.reduction)
-        except ConfigError as exc:
-            raise ConfigError('--reduction', exc.problem, exc.allowed) from None
     profile = 'profile_manual.yaml' if args.manual else args.profile
     s = run_rig(args.config, out=args.out, profile=profile, rtf=args.rtf,
                 rerun_port=args.rerun_port, timeout=args.timeout, set_params=args.set,

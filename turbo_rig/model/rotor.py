@@ -142,15 +142,26 @@ def _rigid_map(z, M):
     return T, ['x_c', 'a', 'y_c', 'b'], ['translation', 'slope', 'translation', 'slope']
 
 
+def _dof_labels(nf):
+    """Names ('x3', 'b1', ...) and kinds ('translation' or 'slope') of nf global DOFs."""
+    return (['%s%d' % (DOF_NAMES[k % 4], k // 4 + 1) for k in range(nf)],
+            ['translation' if DOF_NAMES[k % 4] in 'xy' else 'slope' for k in range(nf)])
+
+
+def _massless(M, rows, cols):
+    """The DOFs of ``rows`` whose row of M over ``cols`` is zero (no inertia, to 1e-14 of
+    M's largest diagonal entry).
+    """
+    scale = max(np.abs(np.diag(M)).max(), 1e-300)
+    cols = list(cols)
+    return [k for k in rows if np.abs(M[k, cols]).max() <= 1e-14 * scale]
+
+
 def _flexible_map(z, M, K, forced):
     """T = I, or a Guyan condensation of DOFs without inertia (never of forced DOFs)."""
-    n = len(z)
-    nf = 4 * n
-    labels = ['%s%d' % (DOF_NAMES[k % 4], k // 4 + 1) for k in range(nf)]
-    kinds = ['translation' if DOF_NAMES[k % 4] in 'xy' else 'slope' for k in range(nf)]
-    scale = max(np.abs(np.diag(M)).max(), 1e-300)
-    massless = [k for k in range(nf)
-                if np.abs(M[k, :]).max() <= 1e-14 * scale]
+    nf = 4 * len(z)
+    labels, kinds = _dof_labels(nf)
+    massless = _massless(M, range(nf), range(nf))
     if not massless:
         return np.eye(nf), labels, kinds
     for k in massless:
@@ -187,8 +198,7 @@ def craig_bampton_map(z, M, K, boundary, n_modes):
     above the full ones). Needs inertia on every interior DOF.
     """
     nf = 4 * len(z)
-    labels = ['%s%d' % (DOF_NAMES[k % 4], k // 4 + 1) for k in range(nf)]
-    kinds = ['translation' if DOF_NAMES[k % 4] in 'xy' else 'slope' for k in range(nf)]
+    labels, kinds = _dof_labels(nf)
     bset = sorted(boundary)
     iset = [k for k in range(nf) if k not in boundary]
     if not 0 <= n_modes <= len(iset):
@@ -198,13 +208,12 @@ def craig_bampton_map(z, M, K, boundary, n_modes):
     T = np.zeros((nf, len(bset) + n_modes))
     T[bset, np.arange(len(bset))] = 1.0
     if iset:
-        Mii = M[np.ix_(iset, iset)]
-        scale = max(np.abs(np.diag(M)).max(), 1e-300)
-        massless = [labels[k] for k, row in zip(iset, Mii) if np.abs(row).max() <= 1e-14 * scale]
+        massless = _massless(M, iset, iset)
         if massless:
             raise ConfigError('shaft.reduction', 'interior DOFs %s have no inertia'
-                              % ', '.join(massless), 'shaft.density > 0, or no reduction')
-        Kii = K[np.ix_(iset, iset)]
+                              % ', '.join(labels[k] for k in massless),
+                              'shaft.density > 0, or no reduction')
+        Mii, Kii = M[np.ix_(iset, iset)], K[np.ix_(iset, iset)]
         T[np.ix_(iset, np.arange(len(bset)))] = -np.linalg.solve(Kii, K[np.ix_(iset, bset)])
         if n_modes:
             _, phi = eigh(Kii, Mii, subset_by_index=[0, n_modes - 1])

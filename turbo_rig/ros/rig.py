@@ -132,7 +132,8 @@ def read_rig_file(path):
 def reduced_model(model_cfg, modes):
     """The model config YAML at ``model_cfg`` as a mapping with ``shaft.reduction.modes``
     set (the Craig-Bampton shaft, docs/model.md) and ``_reduced<modes>`` added to its name;
-    validated by building the model (a bad ``modes`` is a one-line ConfigError).
+    validated by building the model (a bad ``modes`` is a one-line ConfigError naming
+    ``--reduction``).
     """
     from turbo_rig.config import load_config
     from turbo_rig.config.load import load_yaml
@@ -141,7 +142,10 @@ def reduced_model(model_cfg, modes):
     shaft = dict(data.get('shaft') or {})
     shaft['reduction'] = dict(shaft.get('reduction') or {}, modes=modes)
     data = dict(data, shaft=shaft, name='%s_reduced%d' % (data.get('name', 'rotor'), modes))
-    build_model(load_config(data))
+    try:
+        build_model(load_config(data))
+    except ConfigError as exc:          # the modes asked for: the rig's --reduction
+        raise ConfigError('--reduction', exc.problem, exc.allowed) from None
     return data
 
 
@@ -184,7 +188,7 @@ def run_rig(config, out=None, profile=None, rtf=None, rerun_port=0, timeout=0.0,
         raise ConfigError('--out', 'exists already: %s' % out, 'a new directory')
     name = os.path.basename(out)
     rrd = os.path.join(out, name + '.rrd')
-    reduced = None
+    reduced, base_cfg = None, model_cfg
     if reduction is not None:
         reduced = reduced_model(model_cfg, int(reduction))
         model_cfg = os.path.join(out, reduced['name'] + '.yaml')
@@ -241,7 +245,7 @@ def run_rig(config, out=None, profile=None, rtf=None, rerun_port=0, timeout=0.0,
     if reduced is not None:
         with open(model_cfg, 'w', encoding='utf-8') as f:
             f.write('# %s with a Craig-Bampton shaft (turbo-rig rig --reduction)\n'
-                    % os.path.basename(read_rig_file(config)[2]))
+                    % os.path.basename(base_cfg))
             yaml.safe_dump(reduced, f, default_flow_style=False, sort_keys=False)
     with open(params_file, 'w', encoding='utf-8') as f:
         f.write('# effective parameters of this run (from %s and the command line)\n'

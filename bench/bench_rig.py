@@ -101,6 +101,9 @@ def main():
     ap.add_argument('--reduction', type=int, default=None, metavar='MODES',
                     help='the paper rotor with a Craig-Bampton shaft of MODES modes '
                          '(shaft.reduction; no prediction then: it would be computed)')
+    ap.add_argument('--set', action='append', default=[], metavar='NODE.PARAM:=VALUE',
+                    help='a node parameter, as turbo-rig rig --set (e.g. '
+                         'simulator.publish_thread:=false for the A/B of docs/performance.md)')
     a = ap.parse_args()
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     tmp = tempfile.mkdtemp(prefix='bench_rig_')
@@ -126,7 +129,7 @@ def main():
     t0 = time.monotonic()
     # a model config runs with config/rig.yaml's parameters (turbo-rig rig CONFIG)
     s = run_rig('rig.yaml' if a.reduction is None else config, out=out, profile=prof,
-                rtf=a.rtf, set_params=['simulator.waveform_rate:=%g' % a.waveform_rate],
+                rtf=a.rtf, set_params=['simulator.waveform_rate:=%g' % a.waveform_rate] + a.set,
                 prediction=a.reduction is None)
     wall = time.monotonic() - t0
     sampler.stop.set()

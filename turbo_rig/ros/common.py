@@ -1,6 +1,8 @@
 """Shared node plumbing: ranged parameter declaration, file resolution, the main() idiom."""
 import os
+import signal
 import sys
+import threading
 import time
 
 import rclpy
@@ -261,40 +263,54 @@ def resolve_config(path, param='config', base=None):
                          'a YAML file (a path, or a name in %s)' % repo_config_dir())
 
 
+def _ignored(name, exc):
+    if not isinstance(exc, RCLError):
+        print('turbo-rig-%s: stopping; ignored: %s: %s' % (name, type(exc).__name__, exc),
+              file=sys.stderr)
+
+
 def run(node_factory, args=None, name='node', drain_on_signal=False):
     """The ROS 2 demo main(): init, build the node, spin, clean up, try_shutdown.
 
     ``node_factory()`` returns the node; the node may define ``finish()`` (called once on
-    the way out: after the sweep ends, Ctrl-C or SIGTERM -- rclpy's signal handlers shut the
-    context down, which ends the spin), ``done`` (spin stops when it becomes True) and
-    ``poll()`` (called after every spin step, at least every 0.1 s of wall time) and
-    ``exit_code`` (non-zero when the node failed). Ctrl-C and SIGTERM are a clean stop
-    (exit code 0), also while the node is being built.
+    the way out: after the sweep ends, Ctrl-C or SIGTERM), ``done`` (spin stops when it
+    becomes True) and ``poll()`` (called after every spin step, at least every 0.1 s of wall
+    time) and ``exit_code`` (non-zero when the node failed). Ctrl-C and SIGTERM are a clean
+    stop (exit code 0), also while the node is being built.
     Returns the process exit code.
 
-    ``drain_on_signal`` (the recorder): the first SIGINT / SIGTERM does not shut ROS down
-    but sets ``node.stop_requested``, so the node can take what DDS already delivered to it
+    SIGINT and SIGTERM are handled in Python, in the main thread (rclpy's own handlers are
+    not installed): the signal raises KeyboardInterrupt between two spin steps, the context
+    is shut down there, then the node is finished and destroyed; later signals are ignored
+    while it finishes. rclpy's C++ handler shuts the context down from a thread of its own,
+    which could race with the node's construction or the executor's first pass (a sweep was
+    seen to die of SIGSEGV on a SIGINT right after its start-up line).
+
+    ``drain_on_signal`` (the recorder): the first SIGINT / SIGTERM sets
+    ``node.stop_requested`` instead, so the node can take what DDS already delivered to it
     and end by ``done``; a second signal stops at once.
     """
+    from rclpy.signals import SignalHandlerOptions
     holder = {}
-    if drain_on_signal:
-        import signal
-        from rclpy.signals import SignalHandlerOptions
-        rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
 
-        def on_signal(signum, frame):
-            n = holder.get('node')
-            if n is None or getattr(n, 'stop_requested', False):
-                raise KeyboardInterrupt
+    def on_signal(signum, frame):
+        if holder.get('stopping'):
+            return                  # already stopping: finish() runs to its end
+        n = holder.get('node')
+        if drain_on_signal and n is not None and not getattr(n, 'stop_requested', False):
             n.stop_requested = True
+            return
+        holder['stopping'] = True
+        raise KeyboardInterrupt
+    if threading.current_thread() is threading.main_thread():
         signal.signal(signal.SIGINT, on_signal)
         signal.signal(signal.SIGTERM, on_signal)
-    else:
-        rclpy.init(args=args)
     node = None
     code = 0
-    executor = SingleThreadedExecutor()
+    executor = None
     try:
+        rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+        executor = SingleThreadedExecutor()
         node = node_factory()
         holder['node'] = node
         executor.add_node(node)
@@ -305,26 +321,30 @@ def run(node_factory, args=None, name='node', drain_on_signal=False):
                 if poll is not None:
                     poll()
             except Exception as exc:
-                if rclpy.ok():
+                if rclpy.ok() and not holder.get('stopping'):
                     raise
-                # the signal handler shut the context down mid-wait or under a callback:
-                # a clean stop. rclpy's C++ layer can then fail in ways of its own (seen
-                # once: a pybind11 "Unable to convert call argument" in the sweep while the
-                # rig stopped it): said on stderr, not an exit code
-                if not isinstance(exc, RCLError):
-                    print('turbo-rig-%s: stopping; ignored: %s: %s'
-                          % (name, type(exc).__name__, exc), file=sys.stderr)
+                # a stop signal, or the context shut down by another thread, under a wait
+                # or a callback: a clean stop. rclpy's C++ layer can then fail in ways of
+                # its own (a signal that lands while pybind11 converts an argument becomes
+                # "Unable to convert call argument '0' to Python object"): said on stderr,
+                # not an exit code
+                _ignored(name, exc)
                 break
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except RCLError:
-        if rclpy.ok():
-            raise
-        # Ctrl-C / SIGTERM while the node was being built: a clean stop too
     except ConfigError as exc:
         print('turbo-rig-%s: %s' % (name, exc), file=sys.stderr)
         code = 2
+    except Exception as exc:
+        if rclpy.ok() and not holder.get('stopping'):
+            raise
+        _ignored(name, exc)         # stopped while the node was being built: clean too
     finally:
+        if holder.get('stopping'):
+            # as rclpy's handler did, but here in the main thread: the context goes down
+            # first, so finish() does not wait for acknowledgements from peers that are
+            # stopping too
+            rclpy.try_shutdown()
         if node is not None:
             try:
                 if hasattr(node, 'finish'):
@@ -332,7 +352,8 @@ def run(node_factory, args=None, name='node', drain_on_signal=False):
                 # a node that failed (not a clean end nor a stop) says so in its exit code
                 code = code or int(getattr(node, 'exit_code', 0) or 0)
             finally:
-                executor.shutdown(timeout_sec=1.0)
+                if executor is not None:
+                    executor.shutdown(timeout_sec=1.0)
                 node.destroy_node()
         rclpy.try_shutdown()
     return code

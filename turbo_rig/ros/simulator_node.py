@@ -136,6 +136,11 @@ class SimulatorNode(QuietEndpoints, Node):
                     0, 190, read_only=True),
             declare(self, 'analyzer_timeout', 30.0, 'wall seconds to hold for an analyzer '
                     'that makes no progress before running on', 0.0, 3600.0, read_only=True))
+        in_thread = declare(self, 'publish_thread', True,
+                            'publish each chunk\'s messages in a second thread while the next '
+                            'chunk integrates (the compiled integrator releases the GIL, so '
+                            'the two overlap on two cores); false: publish between chunks; '
+                            'read-only')
         self.core = SimCore(cfg, fs, speed0=speed0 or None,
                             feed0=None if feed0 < 0 else feed0, rtol=rtol, atol=atol,
                             method=None if method == 'config' else method)
@@ -172,6 +177,9 @@ class SimulatorNode(QuietEndpoints, Node):
         self._clock_wall = -1e9
         self._last_health = time.monotonic()
         self._stop = threading.Event()
+        from turbo_rig.ros.publish_thread import PublishThread
+        self._outbox = PublishThread(self._publish, depth=2, name='sim_publish') \
+            if in_thread else None
         self._thread = threading.Thread(target=self._loop, name='sim', daemon=True)
         self._thread.start()
 
@@ -428,11 +436,12 @@ class SimulatorNode(QuietEndpoints, Node):
                     # /clock first: the sweep's answer (the next chunk's setpoint) travels
                     # while this chunk's data is published, instead of after it
                     self._publish_clock(c.t)
-                self._publish(res)
+                self._emit(res)
                 if self.stats['chunks'] == 1:
                     self.get_logger().info('first chunk done: %.3f s of sim time in %.2f s'
                                            % (self.chunk, time.monotonic() - w))
                 if res.status != 0:
+                    self._drain()           # the chunk's data before the report
                     self._report_stop(res)
                     break
                 now = time.monotonic()
@@ -452,6 +461,7 @@ class SimulatorNode(QuietEndpoints, Node):
                 if now - self._last_health >= 1.0:     # status once per wall second
                     self._last_health = now
                     self._publish_health()
+            self._drain()                   # every chunk's data before the end
             if not self._stop.is_set():
                 self._publish_health(final=True)    # the final status of the run
                 if self.end_reason != 'sweep done':
@@ -463,13 +473,31 @@ class SimulatorNode(QuietEndpoints, Node):
                 return
             self.end_reason = 'error: %s' % exc
             try:
+                self._drain()
+            except Exception:
+                pass
+            try:
                 self._diag(ERROR, 'turbo_rig/simulator', 'simulator error: %s' % exc, [])
                 self._announce_end()
             except Exception:
                 pass
             self.get_logger().error('simulator stopped: %s' % exc)
         finally:
+            if self._outbox is not None:
+                self._outbox.close(timeout=5.0)
             self.done = True
+
+    def _emit(self, res):
+        """Publish a chunk's messages: queued for the publish thread, or here."""
+        if self._outbox is None:
+            self._publish(res)
+        else:
+            self._outbox.put(res)
+
+    def _drain(self):
+        """Wait until every queued chunk is published (raises its publish error)."""
+        if self._outbox is not None:
+            self._outbox.drain()
 
     @property
     def exit_code(self):

@@ -9,7 +9,7 @@
 turbo_rig_sweep:
   ros__parameters:
     profile: profile_runup.yaml           # run-up omega_bar 1 -> 10 at 1 bar
-    lookahead: 0.02                       # s, = simulator chunk
+    lookahead: 0.04                       # s, two simulator chunks: it never waits
     rate: 1000.0                          # Hz (sim time), setpoints once per /clock tick
     wait_nodes: turbo_rig_simulator,turbo_rig_recorder   # start once they subscribe
 

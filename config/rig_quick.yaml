@@ -7,7 +7,7 @@
 turbo_rig_sweep:
   ros__parameters:
     profile: profile_runup_quick.yaml
-    lookahead: 0.02
+    lookahead: 0.04                       # s, two simulator chunks
     rate: 1000.0
     wait_nodes: turbo_rig_simulator,turbo_rig_recorder
 

@@ -63,9 +63,10 @@ def test_sweep_publishes_the_profile_ahead_of_the_clock(ros, tmp_path):  # noqa:
         assert ros.wait_for(lambda: len(col.msgs[topics.SWEEP_PROGRESS]) > k)
     sp = col.msgs[topics.SPEED_SETPOINT]
     stamps = np.array([topics.stamp_to_s(m.header.stamp) for m in sp])
-    # the state at the first tick, then each tick's setpoint 20 ms ahead, none past the end
-    before_end = [t for t in ticks if t < 0.1 - 1e-9]
-    assert np.allclose(stamps, [0.0] + list(np.array(before_end) + 0.02))
+    # the state at the first tick, then each tick's setpoint 20 ms ahead, none past the end:
+    # the ticks at 0.08 and 0.09 s both reach the end, 0.1 s, which is sent once
+    before_end = [t for t in ticks if t < 0.08 - 1e-9]
+    assert np.allclose(stamps, [0.0] + list(np.array(before_end) + 0.02) + [0.1])
     expected = np.interp(stamps, [0, 0.1], [100, 200])       # closed form of the ramp
     assert np.allclose([m.velocity[0] for m in sp], expected)
     assert ros.wait_for(lambda: len(col.msgs[topics.FEED_SETPOINT]) == len(stamps))

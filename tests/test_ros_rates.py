@@ -60,9 +60,10 @@ def test_per_chunk_topics_once_per_chunk(recorded):
     for topic in (topics.WAVEFORM, topics.FEED_PRESSURE, topics.SIM_RTF):
         assert len(got[topic]) == n_chunks, topic
     assert blocks == n_chunks             # the analyzer got every block
-    # the sweep: the starting value at t = 0, then one per /clock tick before the end
+    # the sweep: the starting value at t = 0, then one per /clock tick before the end, none
+    # past it (the last two ticks' knots are both the profile end, sent once)
     for topic in (topics.SPEED_SETPOINT, topics.FEED_SETPOINT):
-        assert len(got[topic]) == n_chunks + 1, topic
+        assert len(got[topic]) == n_chunks, topic
     assert len(got[topics.SWEEP_PROGRESS]) == n_chunks + 1
     assert len(got[topics.SWEEP_DONE]) == 1
 

@@ -86,7 +86,8 @@ class SimulatorNode(QuietEndpoints, Node):
                          'before t = 0; read-only', 0.0, 10.0)
         self.sync = declare(self, 'setpoint_sync', True,
                             'when a sweep sends scheduled setpoints (stamped ahead of the '
-                            'clock), wait at each chunk end for its answer to the clock',
+                            'clock) and none reaches the next chunk end, wait for its answer '
+                            'to the clock',
                             on_set=self._setter('sync'))
         self.sp_timeout = declare(self, 'setpoint_timeout', 5.0,
                                   'wall seconds to wait for a setpoint before holding the last',
@@ -171,7 +172,7 @@ class SimulatorNode(QuietEndpoints, Node):
         self._orbit_buf = {}
         self._revs = 0
         self.stats = {'chunks': 0, 'wall_integrate': 0.0, 'lag': 0.0, 'rtf': float('nan'),
-                      'holds': 0}
+                      'holds': 0, 'setpoint_wait': 0.0}
         self.done = False
         self.end_reason = ''
         self._clock_wall = -1e9
@@ -273,11 +274,17 @@ class SimulatorNode(QuietEndpoints, Node):
                 self._sp_event.notify_all()
 
     @staticmethod
-    def _interp(hist, t, default):
-        if not hist:
-            return default
-        ts = np.array([h[0] for h in hist])
-        vs = np.array([h[1] for h in hist])
+    def _interp(hist, t, t_now, value_now):
+        """The commanded value at ``t``: linear between the knots ``hist`` after ``t_now``,
+        starting from where the run stands (``value_now`` at ``t_now``), so a sweep whose
+        lookahead spans several chunks is followed from the first chunk on (the knots
+        before ``t_now`` are behind the run).
+        """
+        later = [h for h in hist if h[0] > t_now + 1e-12]
+        if not later:                       # held at the newest knot (or where it stands)
+            return float(max(hist, key=lambda h: h[0])[1]) if hist else value_now
+        ts = np.array([t_now] + [h[0] for h in later])
+        vs = np.array([value_now] + [h[1] for h in later])
         o = np.argsort(ts, kind='stable')
         return float(np.interp(t, ts[o], vs[o]))
 
@@ -310,7 +317,8 @@ class SimulatorNode(QuietEndpoints, Node):
                         time.monotonic() < end:
                     self._sp_event.wait(0.05)
             if self.sync and self._scheduled and not self._sweep_done:
-                end = time.monotonic() + self.sp_timeout
+                w_wait = time.monotonic()
+                end = w_wait + self.sp_timeout
                 while (self._scheduled and self._answers == self._answers_at_clock
                        and max(h[0] for h in self._sp_speed) < t1 - 1e-9
                        and not self._stop.is_set() and not self._sweep_done):
@@ -320,11 +328,18 @@ class SimulatorNode(QuietEndpoints, Node):
                         break
                     self._keep_alive_clock()
                     self._sp_event.wait(min(0.1, left))
+                self.stats['setpoint_wait'] += time.monotonic() - w_wait
             dt = t1 - c.t
             ts, tf = self._target['speed'], self._target['feed']
-            speed = self._interp(self._sp_speed, t1, c.speed) if ts is None else \
+            # where the run stands: before the first chunk, where it is going to start
+            first = self.stats['chunks'] == 0
+            w_now = self._start['speed'] if first and self._start['speed'] is not None \
+                else c.speed
+            p_now = self._start['feed'] if first and self._start['feed'] is not None \
+                else c.feed
+            speed = self._interp(self._sp_speed, t1, c.t, w_now) if ts is None else \
                 self._toward(c.speed, ts, self.max_accel * dt)
-            feed = self._interp(self._sp_feed, t1, c.feed) if tf is None else \
+            feed = self._interp(self._sp_feed, t1, c.t, p_now) if tf is None else \
                 self._toward(c.feed, tf, self.max_feed_rate * dt)
             return speed, feed
 
@@ -536,7 +551,8 @@ class SimulatorNode(QuietEndpoints, Node):
             ('feed_pressure_pa', '%.1f' % c.feed),
             ('real_time_factor', '%.4g' % s['rtf']), ('target_real_time_factor', self.rtf),
             ('lag_s', '%.3f' % s['lag']), ('chunks', s['chunks']),
-            ('analyzer_wait_s', '%.3f' % self.gate.wait_s)])
+            ('analyzer_wait_s', '%.3f' % self.gate.wait_s),
+            ('setpoint_wait_s', '%.3f' % s['setpoint_wait'])])
 
     def _report_stop(self, res):
         c = self.core
@@ -685,8 +701,9 @@ class SimulatorNode(QuietEndpoints, Node):
         # seconds behind on a loaded machine; no wait once everything is acknowledged)
         flush_publishers(self, timeout=10.0)
         s = self.stats
-        print('turbo-rig-simulator: t = %.4f s, %d chunks, real-time factor %.3g%s'
-              % (self.core.t, s['chunks'], s['rtf'],
+        print('turbo-rig-simulator: t = %.4f s, %d chunks, real-time factor %.3g, '
+              'waited %.2f s for setpoints%s'
+              % (self.core.t, s['chunks'], s['rtf'], s['setpoint_wait'],
                  (', ' + self.end_reason) if self.end_reason else ''), flush=True)
 
 

@@ -36,9 +36,11 @@ class SweepNode(QuietEndpoints, Node):
         path = resolve_config(declare(self, 'profile', 'profile_runup.yaml',
                                       'speed/feed profile YAML (config/profile_*.yaml); '
                                       'read-only'), 'profile')
-        self.lookahead = declare(self, 'lookahead', 0.02,
-                                 'setpoints are published for clock + lookahead (s); set it '
-                                 'to the simulator chunk length', 0.0, 10.0,
+        self.lookahead = declare(self, 'lookahead', 0.04,
+                                 'setpoints are published for clock + lookahead (s), never '
+                                 'past the profile end; at least the simulator chunk: two '
+                                 'chunks (the default, for 0.02 s chunks) and a synced '
+                                 'simulator never waits for this node\'s answer', 0.0, 10.0,
                                  on_set=self._setter('lookahead'))
         self.rate = declare(self, 'rate', 50.0, 'max setpoint publish rate (Hz, sim time); '
                             'at least 1 / simulator chunk, or a synced simulator waits',
@@ -72,6 +74,7 @@ class SweepNode(QuietEndpoints, Node):
         self.create_subscription(Clock, topics.CLOCK, self._on_clock, topics.RELIABLE)
         self._pending = None          # newest /clock time not answered yet (s)
         self.t_last = -np.inf
+        self._last_knot = -np.inf     # stamp (s) of the newest profile knot sent
         self.ended_at = None
         self.done = False
         if self.profile.manual:
@@ -125,7 +128,15 @@ class SweepNode(QuietEndpoints, Node):
             return
         self.t_last = t
         if t < end:           # no setpoints past the end: the run stops at the profile end
-            self._publish_setpoint(t + self.lookahead)
+            ta = min(t + self.lookahead, self.profile.duration)
+            if ta > self._last_knot + 1e-12:
+                # the profile's own breakpoints before ta go first, so the simulator's linear
+                # interpolation between knots is the profile exactly, however the ticks fall
+                lo = max(self._last_knot, t) + 1e-12
+                for tb in self.profile.t[(self.profile.t > lo) & (self.profile.t < ta - 1e-12)]:
+                    self._publish_setpoint(float(tb))
+                self._publish_setpoint(ta)
+                self._last_knot = ta
         self.pub_progress.publish(Float64(data=min(1.0, t / self.profile.duration)))
         self._check_end(t)
 

@@ -253,6 +253,10 @@ class SimulatorNode(QuietEndpoints, Node):
             hist = self._sp_speed if which == 'speed' else self._sp_feed
             if self.core.t + 1e-9 < stamp <= self.core.t + SCHEDULE_HORIZON:
                 hist.append((stamp, value))
+                # the knots behind the run are not used again: keep the newest of them
+                while len(hist) > 1 and hist[0][0] < self.core.t - 1e-9 and \
+                        hist[1][0] <= self.core.t + 1e-12:
+                    del hist[0]
                 del hist[:-200]
                 self._target[which] = None
                 if which == 'speed':
@@ -280,13 +284,16 @@ class SimulatorNode(QuietEndpoints, Node):
         lookahead spans several chunks is followed from the first chunk on (the knots
         before ``t_now`` are behind the run).
         """
-        later = [h for h in hist if h[0] > t_now + 1e-12]
+        later = sorted(h for h in hist if h[0] > t_now + 1e-12)
         if not later:                       # held at the newest knot (or where it stands)
-            return float(max(hist, key=lambda h: h[0])[1]) if hist else value_now
-        ts = np.array([t_now] + [h[0] for h in later])
-        vs = np.array([value_now] + [h[1] for h in later])
-        o = np.argsort(ts, kind='stable')
-        return float(np.interp(t, ts[o], vs[o]))
+            return float(max(hist)[1]) if hist else value_now
+        if t >= later[-1][0]:
+            return float(later[-1][1])
+        t0, v0 = t_now, value_now
+        for t1, v1 in later:                # the knots bracketing t (a few ahead at most)
+            if t <= t1:
+                return float(v0 + (v1 - v0) * (t - t0) / (t1 - t0))
+            t0, v0 = t1, v1
 
     @staticmethod
     def _toward(value, target, max_step):

@@ -144,13 +144,14 @@ def main():
     speed = a.rpm * 2 * np.pi / 60
     rev = speed / (2 * np.pi)
     T = s['sim_time_s']
+    every = int(simp['orbit_every'])            # one orbit every N revolutions
     nominal = {topics.WAVEFORM: 1 / chunk, topics.SPEEDS: insp, topics.ECCENTRICITY: insp,
                topics.FEED_PRESSURE: 1 / chunk, topics.SIM_RTF: 1 / chunk,
                topics.SPEED_SETPOINT: 1 / chunk, topics.AN + '/speed': rev / anp['step_revs']}
     for b in ('turbine', 'compressor'):
         for part in ('journal', 'ring'):
             nominal[topics.probe_topic(b, part, 'position')] = insp
-            nominal[topics.probe_topic(b, part, 'orbit')] = rev
+            nominal[topics.probe_topic(b, part, 'orbit')] = rev / every
             nominal[topics.probe_topic(b, part, 'keyphasor')] = rev
             nominal[topics.analysis_topic(b, part, 'subsync_ratio')] = rev / anp['step_revs']
 
@@ -174,6 +175,13 @@ def main():
     # expected counts: analysis windows start after window_revs revolutions
     n_rev = s['topics'].get(topics.probe_topic('compressor', 'journal', 'keyphasor'), 0)
     n_win = max(0, (n_rev - int(anp['window_revs'])) // int(anp['step_revs']) + 1)
+
+    def expected(topic, nom):
+        if topic.startswith(topics.AN):
+            return n_win
+        if topic.endswith('/orbit'):       # every N-th revolution's orbit
+            return int(round(rev * T)) // every
+        return int(round(nom * T))
     print('\n  %-48s %7s %8s %9s %9s %6s'
           % ('topic', 'count', 'expected', 'rate[Hz]', 'nominal', 'ratio'))
     for topic in sorted(s['topics']):
@@ -182,7 +190,7 @@ def main():
         rate = n / T if T > 0 else float('nan')
         exp = None
         if nom:
-            exp = n_win if topic.startswith(topics.AN) else int(round(nom * T))
+            exp = expected(topic, nom)
         print('  %-48s %7d %8s %9.1f %9s %6s' % (
             topic, n, exp if exp is not None else '-', rate, '%.1f' % nom if nom else '-',
             '%.3f' % (n / exp) if exp else '-'))
@@ -196,7 +204,7 @@ def main():
     # messages lost: every topic with a nominal rate at its expected count
     short = []
     for topic, nom in sorted(nominal.items()):
-        exp = n_win if topic.startswith(topics.AN) else int(round(nom * T))
+        exp = expected(topic, nom)
         if topic in (topics.SPEEDS, topics.ECCENTRICITY) or topic.endswith('/position'):
             exp += 1                # the inspection streams include t = 0
         n = s['topics'].get(topic, 0)

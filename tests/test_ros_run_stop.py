@@ -1,5 +1,7 @@
 """``common.run``: an error raised by rclpy after a stop signal has shut ROS down is a clean
-stop (said on stderr, exit code 0); the same error while ROS runs is a failure.
+stop (said on stderr, exit code 0); the same error while ROS runs is a failure. A stop
+signal is taken in the main thread, also when its KeyboardInterrupt is swallowed while the
+node is built, and a second one is ignored while the node finishes.
 
 Seen once in a rig run: the sweep exited 1 with a pybind11 "Unable to convert call
 argument" while the rig stopped it with SIGINT after the recorder had been killed.
@@ -52,3 +54,50 @@ def test_the_same_error_while_running_fails():
     p = _run('running')
     assert p.returncode == 1
     assert 'Traceback' in p.stderr and 'Unable to convert' in p.stderr
+
+
+SIGNALLED = r'''
+import os
+import signal
+import sys
+import time
+import rclpy
+from rclpy.node import Node
+from turbo_rig.ros.common import run
+
+
+class Probe(Node):
+    """Signals itself while being built, from inside a try that swallows the interrupt, as a
+    callback from C does (llvmlite loading numba's cache), then again while finishing.
+    """
+
+    def __init__(self):
+        super().__init__('run_signal_probe')
+        try:
+            os.kill(os.getpid(), getattr(signal, sys.argv[1]))
+            time.sleep(1.0)
+        except KeyboardInterrupt:
+            print('swallowed', flush=True)
+
+    def finish(self):
+        os.kill(os.getpid(), signal.SIGTERM)     # a rig escalating: ignored while stopping
+        time.sleep(0.2)
+        print('finished, context ok: %s' % rclpy.ok(), flush=True)
+
+
+sys.exit(run(lambda: Probe(), None, 'probe'))
+'''
+
+
+@pytest.mark.parametrize('sig', ['SIGINT', 'SIGTERM'])
+def test_a_signal_swallowed_while_the_node_is_built_still_stops_it_cleanly(sig):
+    """The handler's flag ends the spin even when its KeyboardInterrupt never arrives; the
+    context is already down when the node finishes; a second signal is ignored: exit 0.
+    Without the flag the node spins until the timeout (mutation tried). It stops in about
+    1.5 s; 30 s is for a loaded machine.
+    """
+    env = dict(os.environ, ROS_DOMAIN_ID=os.environ.get('ROS_DOMAIN_ID', '0'))
+    p = subprocess.run([sys.executable, '-c', SIGNALLED, sig], capture_output=True,
+                       text=True, timeout=30, env=env)
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert p.stdout.split() == ['swallowed', 'finished,', 'context', 'ok:', 'False']

@@ -315,7 +315,10 @@ def run(node_factory, args=None, name='node', drain_on_signal=False):
         holder['node'] = node
         executor.add_node(node)
         poll = getattr(node, 'poll', None)
-        while rclpy.ok() and not getattr(node, 'done', False):
+        # the flag as well as the exception: a KeyboardInterrupt raised inside a callback
+        # from C (llvmlite loading numba's cache while the node is built) is printed and
+        # swallowed there, and the node would otherwise run on with its signals ignored
+        while rclpy.ok() and not getattr(node, 'done', False) and not holder.get('stopping'):
             try:
                 executor.spin_once(timeout_sec=0.1)
                 if poll is not None:

@@ -101,3 +101,17 @@ def test_a_signal_swallowed_while_the_node_is_built_still_stops_it_cleanly(sig):
                        text=True, timeout=30, env=env)
     assert p.returncode == 0, p.stdout + p.stderr
     assert p.stdout.split() == ['swallowed', 'finished,', 'context', 'ok:', 'False']
+
+
+def test_rclpy_init_failing_on_bad_ros_arguments_is_a_failure():
+    """A params file that does not exist: rclpy.init's error, exit 1 (not a quiet 0: the
+    context was never up, so this is no stop).
+    """
+    code = ('import sys\nfrom rclpy.node import Node\nfrom turbo_rig.ros.common import run\n'
+            'sys.exit(run(lambda: Node("bad_args_probe"), sys.argv, "probe"))\n')
+    env = dict(os.environ, ROS_DOMAIN_ID=os.environ.get('ROS_DOMAIN_ID', '0'))
+    p = subprocess.run([sys.executable, '-c', code, '--ros-args', '--params-file',
+                        '/nonexistent/params.yaml'], capture_output=True, text=True,
+                       timeout=60, env=env)
+    assert p.returncode == 1, p.stdout + p.stderr
+    assert "Couldn't parse params file" in p.stderr

@@ -263,6 +263,12 @@ def resolve_config(path, param='config', base=None):
                          'a YAML file (a path, or a name in %s)' % repo_config_dir())
 
 
+def _stopped(holder):
+    """A stop signal came, or the context that was initialised has been shut down."""
+    return bool(holder.get('stopping')) or (holder.get('initialised', False)
+                                            and not rclpy.ok())
+
+
 def _ignored(name, exc):
     if not isinstance(exc, RCLError):
         print('turbo-rig-%s: stopping; ignored: %s: %s' % (name, type(exc).__name__, exc),
@@ -310,6 +316,7 @@ def run(node_factory, args=None, name='node', drain_on_signal=False):
     executor = None
     try:
         rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+        holder['initialised'] = True
         executor = SingleThreadedExecutor()
         node = node_factory()
         holder['node'] = node
@@ -324,7 +331,7 @@ def run(node_factory, args=None, name='node', drain_on_signal=False):
                 if poll is not None:
                     poll()
             except Exception as exc:
-                if rclpy.ok() and not holder.get('stopping'):
+                if not _stopped(holder):
                     raise
                 # a stop signal, or the context shut down by another thread, under a wait
                 # or a callback: a clean stop. rclpy's C++ layer can then fail in ways of
@@ -339,8 +346,8 @@ def run(node_factory, args=None, name='node', drain_on_signal=False):
         print('turbo-rig-%s: %s' % (name, exc), file=sys.stderr)
         code = 2
     except Exception as exc:
-        if rclpy.ok() and not holder.get('stopping'):
-            raise
+        if not _stopped(holder):
+            raise                   # e.g. bad --ros-args: rclpy.init's own error, exit 1
         _ignored(name, exc)         # stopped while the node was being built: clean too
     finally:
         if holder.get('stopping'):

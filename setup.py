@@ -67,7 +67,7 @@ SETUP = dict(
         'console_scripts': [
             'turbo-rig = turbo_rig.cli:main',
         ] + [
-            'turbo-rig-%s = turbo_rig.ros.%s_node:main' % (n, n) for n in NODES
+            'turbo-rig-%s = turbo_rig.ros.node:%s' % (n, n) for n in NODES
         ],
     },
 )

@@ -33,7 +33,10 @@ def test_every_node_has_a_console_script_module_and_a_ros2_run_wrapper():
         assert callable(mod.main)
         wrapper = os.path.join(ROOT, 'scripts', 'ros2', name)
         assert os.access(wrapper, os.X_OK)
-        assert 'turbo_rig.ros.%s_node' % name in open(wrapper).read()
+        # through the launcher, which catches a stop signal during the imports
+        assert 'from turbo_rig.ros.node import %s' % name in open(wrapper).read()
+        launcher = importlib.import_module('turbo_rig.ros.node')
+        assert name in launcher.NODES and callable(getattr(launcher, name))
 
 
 def test_cli_entry_point():

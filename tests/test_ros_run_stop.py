@@ -115,3 +115,34 @@ def test_rclpy_init_failing_on_bad_ros_arguments_is_a_failure():
                        timeout=60, env=env)
     assert p.returncode == 1, p.stdout + p.stderr
     assert "Couldn't parse params file" in p.stderr
+
+
+EARLY = r'''
+import os
+import signal
+import sys
+from turbo_rig.ros import stop_signals
+stop_signals.catch_early()                  # what turbo_rig.ros.node does first
+os.kill(os.getpid(), getattr(signal, sys.argv[1]))   # a stop while the node still imports
+from turbo_rig.ros.sweep_node import main   # noqa: E402
+sys.exit(main())
+'''
+
+
+@pytest.mark.parametrize('sig', ['SIGINT', 'SIGTERM'])
+def test_a_stop_signal_while_the_node_imports_is_a_clean_stop(sig):
+    """Noted by the launcher's early handler, it ends the node at the start of run(): exit
+    0 (without the early handler, SIGINT there is a traceback and exit -2, SIGTERM -15).
+    """
+    env = dict(os.environ, ROS_DOMAIN_ID=os.environ.get('ROS_DOMAIN_ID', '0'))
+    p = subprocess.run([sys.executable, '-c', EARLY, sig], capture_output=True, text=True,
+                       timeout=60, env=env)
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert 'turbo-rig-sweep: stopped before it started' in p.stderr
+
+
+def test_the_launcher_refuses_an_unknown_node():
+    p = subprocess.run([sys.executable, '-m', 'turbo_rig.ros.node', 'no_such_node'],
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2
+    assert 'usage: python -m turbo_rig.ros.node {simulator,analyzer,sweep' in p.stderr

@@ -13,6 +13,7 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.parameter import Parameter
 
 from turbo_rig.config.errors import ConfigError
+from turbo_rig.ros import stop_signals
 
 _TYPES = {bool: ParameterType.PARAMETER_BOOL, int: ParameterType.PARAMETER_INTEGER,
           float: ParameterType.PARAMETER_DOUBLE, str: ParameterType.PARAMETER_STRING}
@@ -311,6 +312,10 @@ def run(node_factory, args=None, name='node', drain_on_signal=False):
     if threading.current_thread() is threading.main_thread():
         signal.signal(signal.SIGINT, on_signal)
         signal.signal(signal.SIGTERM, on_signal)
+    if stop_signals.requested():
+        # stopped while the process was still importing (turbo_rig.ros.node): a clean stop
+        print('turbo-rig-%s: stopped before it started' % name, file=sys.stderr)
+        return 0
     node = None
     code = 0
     executor = None

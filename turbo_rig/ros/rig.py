@@ -104,7 +104,8 @@ def node_pids(key):
             continue
         if key in cmd:
             for n in NODES:
-                if 'turbo_rig.ros.%s_node' % n in cmd:
+                if 'turbo_rig.ros.%s_node' % n in cmd or (
+                        'turbo_rig.ros.node' in cmd and n in cmd):
                     out[n] = int(pid)
     return out
 
@@ -284,7 +285,8 @@ def run_rig(config, out=None, profile=None, rtf=None, rerun_port=0, timeout=0.0,
         # and the recorder's setpoint subscriptions, so no message of the run is lost
         for group in (['recorder'], ['analyzer', 'simulator', 'sweep']):
             for name in group:
-                argv = [sys.executable, '-m', 'turbo_rig.ros.%s_node' % name, '--ros-args',
+                # the launcher catches a stop signal from the first moment (stop_signals)
+                argv = [sys.executable, '-m', 'turbo_rig.ros.node', name, '--ros-args',
                         '--params-file', params_file]
                 procs[name] = Proc(name, argv, env, logf, echo)
             for name in group:

@@ -6,27 +6,20 @@ all come here: a stop signal during the imports is noted (:mod:`turbo_rig.ros.st
 and ends the node cleanly once it starts, instead of killing it. NAME is one of
 :data:`NODES`; ``python -m turbo_rig.ros.NAME_node`` still works, without that guard.
 """
+import importlib
 import sys
 
 from turbo_rig.ros import stop_signals
 
-NODES = ('simulator', 'analyzer', 'sweep', 'recorder', 'player')
+#: node name -> its module, a fixed table: nothing named by input is imported
+MODULES = {name: 'turbo_rig.ros.%s_node' % name
+           for name in ('simulator', 'analyzer', 'sweep', 'recorder', 'player')}
+NODES = tuple(MODULES)
 
 
 def _main(name):
     stop_signals.catch_early()
-    # the node modules by name from this fixed table: nothing named by input is imported
-    if name == 'simulator':
-        from turbo_rig.ros.simulator_node import main
-    elif name == 'analyzer':
-        from turbo_rig.ros.analyzer_node import main
-    elif name == 'sweep':
-        from turbo_rig.ros.sweep_node import main
-    elif name == 'recorder':
-        from turbo_rig.ros.recorder_node import main
-    else:
-        from turbo_rig.ros.player_node import main
-    return main()
+    return importlib.import_module(MODULES[name]).main()
 
 
 def simulator():

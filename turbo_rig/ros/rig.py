@@ -25,6 +25,7 @@ import yaml
 from turbo_rig.config.errors import ConfigError
 
 NODES = ('recorder', 'analyzer', 'simulator', 'sweep')
+LAUNCHER = 'turbo_rig.ros.node'      # python -m LAUNCHER NAME: every node the rig starts
 
 
 def _pdeathsig():
@@ -93,6 +94,7 @@ class Proc:
 def node_pids(key):
     """{node: pid} of the running rig node processes whose command line holds ``key``
     (e.g. the run's params file), found in /proc (Linux); used by tests and benchmarks.
+    The rig starts each node as ``python -m turbo_rig.ros.node NAME``.
     """
     out = {}
     for pid in os.listdir('/proc'):
@@ -102,11 +104,10 @@ def node_pids(key):
             cmd = open('/proc/%s/cmdline' % pid, 'rb').read().decode().split('\0')
         except OSError:
             continue
-        if key in cmd:
-            for n in NODES:
-                if 'turbo_rig.ros.%s_node' % n in cmd or (
-                        'turbo_rig.ros.node' in cmd and n in cmd):
-                    out[n] = int(pid)
+        if key in cmd and LAUNCHER in cmd[:-1]:
+            name = cmd[cmd.index(LAUNCHER) + 1]
+            if name in NODES:
+                out[name] = int(pid)
     return out
 
 
@@ -286,7 +287,7 @@ def run_rig(config, out=None, profile=None, rtf=None, rerun_port=0, timeout=0.0,
         for group in (['recorder'], ['analyzer', 'simulator', 'sweep']):
             for name in group:
                 # the launcher catches a stop signal from the first moment (stop_signals)
-                argv = [sys.executable, '-m', 'turbo_rig.ros.node', name, '--ros-args',
+                argv = [sys.executable, '-m', LAUNCHER, name, '--ros-args',
                         '--params-file', params_file]
                 procs[name] = Proc(name, argv, env, logf, echo)
             for name in group:

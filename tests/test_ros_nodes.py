@@ -78,6 +78,35 @@ def test_sweep_publishes_the_profile_ahead_of_the_clock(ros, tmp_path):  # noqa:
     assert prog == sorted(prog) and prog[-1] == 1.0
 
 
+def test_sweep_sends_the_profile_breakpoints_between_its_knots(ros, tmp_path):  # noqa: F811
+    """A dwell that ends between two knots (0.015 s, ticks every 0.01 s, lookahead 0.02 s):
+    its end goes out as a knot of its own, before the knot after it, so the simulator's
+    linear interpolation between knots is the profile itself (the closed form below).
+    """
+    from turbo_rig.ros.sweep_node import SweepNode
+    prof = tmp_path / 'p.yaml'
+    prof.write_text(yaml.safe_dump({'profile': {
+        'speed_unit': 'rad_s', 'start': {'speed': 100.0, 'feed_pressure': 1e5},
+        'segments': [{'type': 'dwell', 'duration': 0.015},
+                     {'type': 'ramp', 'duration': 0.045, 'speed': 190.0}]}}))
+    col = Collector(ros, [(topics.SPEED_SETPOINT, JointState, topics.RELIABLE),
+                          (topics.SWEEP_PROGRESS, Float64, topics.RELIABLE)])
+    sw = ros.add(SweepNode(context=ros.context, parameter_overrides=[
+        P('profile', str(prof)), P('lookahead', 0.02), P('exit_delay', 0.2), P('rate', 1000.0)]))
+    pub = col.node.create_publisher(Clock, topics.CLOCK, topics.RELIABLE)
+    assert ros.wait_for(lambda: pub.get_subscription_count() > 0
+                        and sw.pub_speed.get_subscription_count() > 0)
+    for k, t in enumerate([0.0, 0.01, 0.02]):
+        pub.publish(Clock(clock=topics.s_to_stamp(t, Clock().clock)))
+        assert ros.wait_for(lambda: len(col.msgs[topics.SWEEP_PROGRESS]) > k)
+    sp = col.msgs[topics.SPEED_SETPOINT]
+    stamps = [topics.stamp_to_s(m.header.stamp) for m in sp]
+    # the start, then tick 0: the breakpoint 0.015 before its knot 0.02; ticks 0.01, 0.02
+    assert np.allclose(stamps, [0.0, 0.015, 0.02, 0.03, 0.04])
+    expected = np.interp(stamps, [0.0, 0.015, 0.06], [100.0, 100.0, 190.0])
+    assert np.allclose([m.velocity[0] for m in sp], expected)
+
+
 def test_bad_parameters_name_parameter_and_range(ros):  # noqa: F811
     from turbo_rig.ros.simulator_node import SimulatorNode
     from turbo_rig.ros.sweep_node import SweepNode

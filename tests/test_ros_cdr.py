@@ -134,3 +134,59 @@ def test_clock_bytes(t):
     m.clock.sec, m.clock.nanosec = cdr.stamp_parts(t)
     assert cdr.clock(*cdr.stamp_parts(t)) == serialize_message(m)
     assert deserialize_message(cdr.clock(*cdr.stamp_parts(t)), Clock) == m
+
+
+def _messages_of_every_shape(k):
+    """Messages with nested sequences of strings (DiagnosticArray), string and number
+    sequences (JointState), fixed arrays after a quaternion (Imu), a byte before doubles
+    (Marker in MarkerArray) and an empty-able layout; ``k`` varies every length.
+    """
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+    from geometry_msgs.msg import Point
+    from sensor_msgs.msg import Imu, JointState
+    from visualization_msgs.msg import Marker, MarkerArray
+    frame = FRAMES[k % len(FRAMES)]
+    d = DiagnosticArray()
+    d.header.frame_id = frame
+    d.status = [DiagnosticStatus(level=bytes([i % 3]), name='n' * i, message=frame * i,
+                                 hardware_id='h' * (k % 3),
+                                 values=[KeyValue(key='k' * j, value='v' * (i + j))
+                                         for j in range(i)]) for i in range(k % 4)]
+    js = JointState()
+    js.header.frame_id = frame
+    js.name = ['shaft' * i for i in range(k % 3)]
+    js.position = [float(i) for i in range(k % 3)]
+    js.velocity = [1.5] * (k % 2)
+    imu = Imu()
+    imu.header.frame_id = frame
+    imu.orientation_covariance = [float(i) for i in range(9)]
+    ma = MarkerArray(markers=[Marker(ns=frame * i, frame_locked=bool(i % 2), text='t' * i,
+                                     points=[Point(x=1.0)] * i) for i in range(k % 3)])
+    return [(d, 'diagnostic_msgs/msg/DiagnosticArray'), (js, 'sensor_msgs/msg/JointState'),
+            (imu, 'sensor_msgs/msg/Imu'), (ma, 'visualization_msgs/msg/MarkerArray')]
+
+
+@pytest.mark.parametrize('k', range(8))
+def test_cdr_length_of_nested_messages_against_rosbags(k):
+    """``msgdefs.cdr_length`` (flat skip operations, merged fixed runs) is the length of
+    rosbags' independent serialisation, with and without the padding rclpy may append.
+    """
+    from rosbags.typesys import Stores, get_typestore
+
+    from turbo_rig.ros import msgdefs
+    ts = get_typestore(Stores.ROS2_JAZZY)
+    for msg, name in _messages_of_every_shape(k):
+        raw = serialize_message(msg)
+        # rosbags refuses rclpy's 8-byte padding but allows up to 3 bytes: the shortest
+        # length it reads is the exact one, and its own serialisation has that length
+        exact = []
+        for n in range(max(4, len(raw) - 8), len(raw) + 1):
+            try:
+                exact.append((n, ts.deserialize_cdr(raw[:n], name)))
+            except Exception:
+                pass
+        ref = ts.serialize_cdr(exact[0][1], name)
+        assert len(ref) == exact[0][0]
+        assert msgdefs.cdr_length(name, raw) == len(ref), name
+        assert msgdefs.cdr_length(name, bytes(ref) + b'\0' * 7) == len(ref), name
+        assert msgdefs.trim_cdr(name, raw) == bytes(raw[:len(ref)])

@@ -17,10 +17,10 @@ import yaml
 from mcap.data_stream import ReadDataStream
 from mcap.reader import make_reader
 from mcap.records import Chunk, Message
-from mcap.writer import CompressionType, Writer
 
 from turbo_rig.config.errors import ConfigError
 from turbo_rig.ros import msgdefs
+from turbo_rig.ros.mcap_writer import McapWriter
 
 FORMAT_VERSION = 9
 INFINITE = {'sec': 9223372036, 'nsec': 854775807}
@@ -156,9 +156,7 @@ class BagWriter:
         os.makedirs(self.path, exist_ok=True)
         # unbuffered: a finished chunk is in the OS (and survives a SIGKILL) at once
         self._stream = _Unbuffered(os.path.join(self.path, self.file_name))
-        comp = {'zstd': CompressionType.ZSTD, 'lz4': CompressionType.LZ4,
-                'none': CompressionType.NONE}[compression]
-        self._writer = Writer(self._stream, chunk_size=chunk_size, compression=comp)
+        self._writer = McapWriter(self._stream, chunk_size=chunk_size, compression=compression)
         self._writer.start(profile='ros2', library='turbo_rig bag writer')
         self._lock = threading.Lock()
         self._schemas = {}

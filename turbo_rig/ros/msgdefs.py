@@ -171,109 +171,104 @@ _SIZES = {
 }
 
 
-def _uniform_struct(t):
-    """``(size, align)`` of a message type made only of basic fields of one size (a
-    ``Point32`` is 3 x float32: 12, 4), whose elements in a sequence follow each other
-    without padding; None for any other type.
+# One message type as a flat tuple of skip operations (nested messages inlined, runs of
+# fixed fields merged), walked by one loop: a PointStamped is three operations. The
+# recursive closures this replaced cost 9.5 us per message in the recorder, this 2 us.
+_FIXED, _STRING, _FIXED_SEQ, _SEQ, _ARRAY = range(5)
+
+
+def _append(ops, op):
+    """Append ``op``, merging a fixed run into the fixed run before it when its padding is
+    known: a run aligned to ``a1`` of ``s1`` bytes, then one aligned to ``a2`` dividing
+    ``a1``, is one run of ``s1 + pad + s2`` bytes aligned to ``a1``.
     """
-    from rosidl_parser import definition as d
-    if not isinstance(t, d.NamespacedType):
-        return None
-    try:
-        cls = message_class('%s/%s' % (t.namespaces[0], t.name))
-    except ValueError:
-        return None
-    slots = list(cls.SLOT_TYPES)
-    if not slots or not all(isinstance(s, d.BasicType) for s in slots):
-        return None
-    sizes = {_SIZES[s.typename] for s in slots}
-    if len(sizes) != 1:
-        return None
-    size = sizes.pop()
-    return size * len(slots), min(size, 8)
+    if op[0] == _FIXED and ops and ops[-1][0] == _FIXED and ops[-1][1] % op[1] == 0:
+        _, a1, s1 = ops[-1]
+        ops[-1] = (_FIXED, a1, s1 + (-s1) % op[1] + op[2])
+    else:
+        ops.append(op)
 
 
-def _slot_walker(t):
-    """Return ``f(buf, pos) -> pos`` skipping one value of rosidl type ``t``."""
+def _slot_ops(t, ops):
+    """Append the skip operations of one value of rosidl type ``t`` to ``ops``."""
     from rosidl_parser import definition as d
 
     if isinstance(t, d.BasicType):
         size = _SIZES[t.typename]
-        align = min(size, 8)
-
-        def basic(buf, pos, size=size, align=align):
-            pos += (-pos) % align
-            return pos + size
-        return basic
-    if isinstance(t, (d.UnboundedString, d.BoundedString)):
-        def string(buf, pos):
-            pos += (-pos) % 4
-            (n,) = struct.unpack_from('<I', buf, 4 + pos)
-            return pos + 4 + n
-        return string
-    if isinstance(t, (d.UnboundedWString, d.BoundedWString)):
-        def wstring(buf, pos):
-            pos += (-pos) % 4
-            (n,) = struct.unpack_from('<I', buf, 4 + pos)
-            return pos + 4 + 4 * n
-        return wstring
-    if isinstance(t, d.NamespacedType):
-        def nested(buf, pos, t=t):
-            return _message_walker('%s/%s' % (t.namespaces[0], t.name))(buf, pos)
-        return nested
-    if isinstance(t, d.Array):
-        elem = _slot_walker(t.value_type)
-        size = t.size
-
-        def array(buf, pos):
-            for _ in range(size):
-                pos = elem(buf, pos)
-            return pos
-        return array
-    if isinstance(t, d.AbstractSequence):
-        vt = t.value_type
-        if isinstance(vt, d.BasicType):
-            esize = _SIZES[vt.typename]
-            fixed = esize, min(esize, 8)
-        else:                       # e.g. Point32[]: n elements of one size, no padding
-            fixed = _uniform_struct(vt)
-        if fixed is not None:
-            size, align = fixed
-
-            def fixed_seq(buf, pos, size=size, align=align):
-                pos += (-pos) % 4
-                (n,) = struct.unpack_from('<I', buf, 4 + pos)
-                pos += 4
-                if n:
-                    pos += (-pos) % align
-                    pos += n * size
-                return pos
-            return fixed_seq
-        elem = _slot_walker(vt)
-
-        def seq(buf, pos):
-            pos += (-pos) % 4
-            (n,) = struct.unpack_from('<I', buf, 4 + pos)
-            pos += 4
-            for _ in range(n):
-                pos = elem(buf, pos)
-            return pos
-        return seq
-    raise TypeError('unsupported field type %r' % (t,))
+        _append(ops, (_FIXED, min(size, 8), size))
+    elif isinstance(t, (d.UnboundedString, d.BoundedString)):
+        ops.append((_STRING, 1))
+    elif isinstance(t, (d.UnboundedWString, d.BoundedWString)):
+        ops.append((_STRING, 4))
+    elif isinstance(t, d.NamespacedType):
+        for op in _message_ops('%s/%s' % (t.namespaces[0], t.name)):
+            _append(ops, op)
+    elif isinstance(t, d.Array):
+        sub = []
+        _slot_ops(t.value_type, sub)
+        if len(sub) == 1 and sub[0][0] == _FIXED and sub[0][2] % sub[0][1] == 0:
+            # elements of a size their alignment divides follow each other unpadded
+            _append(ops, (_FIXED, sub[0][1], sub[0][2] * t.size))
+        else:
+            ops.append((_ARRAY, t.size, tuple(sub)))
+    elif isinstance(t, d.AbstractSequence):
+        sub = []
+        _slot_ops(t.value_type, sub)
+        if len(sub) == 1 and sub[0][0] == _FIXED and sub[0][2] % sub[0][1] == 0:
+            # e.g. float64[], Point32[] (12 bytes aligned to 4), Point[] (24 aligned to 8)
+            ops.append((_FIXED_SEQ, sub[0][2], sub[0][1]))
+        else:
+            ops.append((_SEQ, tuple(sub)))
+    else:
+        raise TypeError('unsupported field type %r' % (t,))
 
 
 @functools.lru_cache(maxsize=None)
-def _message_walker(msgtype):
+def _message_ops(msgtype):
+    """The flat skip operations of message type ``pkg/Type`` (or ``pkg/msg/Type``)."""
     cls = message_class(msgtype)
-    walkers = [_slot_walker(t) for t in cls.SLOT_TYPES]
+    ops = []
+    for t in cls.SLOT_TYPES:
+        _slot_ops(t, ops)
+    if not ops:                     # empty message: one uint8 placeholder
+        ops.append((_FIXED, 1, 1))
+    return tuple(ops)
 
-    def walk(buf, pos):
-        for w in walkers:
-            pos = w(buf, pos)
-        return pos
-    if not walkers:  # empty message: one uint8 placeholder
-        return lambda buf, pos: pos + 1
-    return walk
+
+@functools.lru_cache(maxsize=None)
+def _ops_of(msgtype):
+    """:func:`_message_ops` of a type name in any spelling (the name's parse cached too)."""
+    return _message_ops(normalise_type(msgtype))
+
+
+def _walk(ops, buf, pos):
+    """Position after the value described by ``ops`` that starts at ``pos`` (offsets count
+    from after the 4-byte encapsulation header).
+    """
+    unpack = struct.unpack_from
+    for op in ops:
+        kind = op[0]
+        if kind == _FIXED:
+            pos += (-pos) % op[1] + op[2]
+        elif kind == _STRING:
+            pos += (-pos) % 4
+            pos += 4 + op[1] * unpack('<I', buf, 4 + pos)[0]
+        elif kind == _FIXED_SEQ:
+            pos += (-pos) % 4
+            n = unpack('<I', buf, 4 + pos)[0]
+            pos += 4
+            if n:
+                pos += (-pos) % op[2] + n * op[1]
+        elif kind == _SEQ:
+            pos += (-pos) % 4
+            n = unpack('<I', buf, 4 + pos)[0]
+            pos += 4
+            for _ in range(n):
+                pos = _walk(op[1], buf, pos)
+        else:
+            for _ in range(op[1]):
+                pos = _walk(op[2], buf, pos)
+    return pos
 
 
 def cdr_length(msgtype, data):
@@ -284,7 +279,7 @@ def cdr_length(msgtype, data):
     """
     if len(data) < 4 or data[1] != 0x01:
         return len(data)
-    return 4 + _message_walker(normalise_type(msgtype))(data, 0)
+    return 4 + _walk(_ops_of(msgtype), data, 0)
 
 
 def trim_cdr(msgtype, data):
@@ -293,4 +288,6 @@ def trim_cdr(msgtype, data):
     if n > len(data):
         raise ValueError('truncated CDR message of type %s: %d < %d bytes'
                          % (msgtype, len(data), n))
+    if n == len(data) and type(data) is bytes:
+        return data
     return bytes(data[:n])

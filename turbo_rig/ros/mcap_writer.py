@@ -1,18 +1,22 @@
 """A lean chunked MCAP writer: the records of ``mcap.writer.Writer``, messages packed at once.
 
 ``mcap.writer.Writer.add_message`` builds a ``Message`` record object and writes it field by
-field: 10.6 us per message, the largest part of the recorder's CPU at the rig's 7,000
-messages per simulated second. Here a message is one ``struct.pack`` into the open chunk's
-buffer and two numbers in its channel's index, about 1 us (``bench/bench_bag_writer.py``).
+field. Here a message is one ``struct.pack`` into the open chunk's buffer and two numbers in
+its channel's index. Measured (``bench/bench_bag_writer.py``, the rig's message mix, 128 kB
+zstd chunks): 3.3 us per message against 6.8 us for ``mcap.writer.Writer``; with the flat
+CDR length walker of :mod:`turbo_rig.ros.msgdefs`, the recorder's ``BagWriter.write`` of a
+keyphasor or orbit message went from 24 to 5.5 us.
 
 Everything else (header, schemas, channels, metadata, attachments, chunk and message indexes,
 statistics, summary offsets, footer) is written with the public record classes of
 ``mcap.records``, as ``mcap.writer.Writer`` writes them. Differences, both allowed by the
-MCAP specification and read by every reader the tests run:
+MCAP specification and read by every reader the tests run (the mcap library's, rosbags,
+mcap_ros2, ``rerun mcap check``, ``pymcap-cli doctor``):
 
-* schema and channel records go to the data section at once, outside any chunk (as the
-  C++ writer does), so a channel registered late survives a writer killed before its next
-  chunk is out; they are repeated in the summary;
+* schema and channel records go to the data section at once, outside any chunk, so a
+  channel registered late survives a writer killed before its next chunk is out; they are
+  repeated in the summary;
+* zstd at level 1 instead of 3 (:data:`ZSTD_LEVEL`);
 * no data-section CRC (``DataEnd`` 0: "not computed", as ``mcap.writer.Writer`` by default).
 
 Chunks carry their uncompressed CRC, and the summary its CRC, as ``mcap.writer.Writer`` does.
@@ -34,6 +38,7 @@ _MESSAGE = struct.Struct('<BQHIQQ')
 _MESSAGE_FIXED = 2 + 4 + 8 + 8
 _INDEX_HEAD = struct.Struct('<BQHI')        # opcode, length, channel id, bytes of the pairs
 _U64_MAX = 2 ** 64 - 1
+ZSTD_LEVEL = 1
 # an array('Q') is the MCAP's little-endian uint64s as it is (x86-64, arm64)
 _NATIVE_U64 = sys.byteorder == 'little' and array('Q').itemsize == 8
 
@@ -42,7 +47,9 @@ def _compressor(name):
     """(name written in the chunk, function bytes -> bytes) of a chunk compression."""
     if name == 'zstd':
         import zstandard
-        return 'zstd', zstandard.compress
+        # level 1, not the library's 3: on a rig bag 1.75x faster for a 2 % larger file
+        # (ratio 0.597 against 0.586, 320 against 183 MB/s, measured on a bench_rig bag)
+        return 'zstd', zstandard.ZstdCompressor(level=ZSTD_LEVEL).compress
     if name == 'lz4':
         import lz4.frame
         return 'lz4', lz4.frame.compress

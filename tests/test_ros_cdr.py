@@ -190,3 +190,32 @@ def test_cdr_length_of_nested_messages_against_rosbags(k):
         assert msgdefs.cdr_length(name, raw) == len(ref), name
         assert msgdefs.cdr_length(name, bytes(ref) + b'\0' * 7) == len(ref), name
         assert msgdefs.trim_cdr(name, raw) == bytes(raw[:len(ref)])
+
+
+@pytest.mark.parametrize('seed', range(4))
+def test_marker_array_bytes_are_what_rclpy_serialises(seed):
+    """The simulator's /rig/markers as CDR bytes (``bearing_markers_cdr``) read back by rclpy
+    as the same MarkerArray as the message object (``bearing_markers``), at the exact CDR
+    length of rclpy's own bytes: orbits of 0..40 points, ring and journal, frames of every
+    length, an outer clearance that is not finite (a plain bearing: no ring circle).
+    """
+    from visualization_msgs.msg import MarkerArray
+
+    from turbo_rig.ros import msgdefs
+    from turbo_rig.ros.markers import bearing_markers, bearing_markers_cdr
+    rng = np.random.default_rng(seed)
+    probes = []
+    # bearing names of 1..8 characters: every alignment of the points after the strings
+    for k, (bearing, part) in enumerate([('t' * (seed + 1), 'journal'), ('turbine', 'ring'),
+                                         ('c' * (seed + 5), 'journal'), ('compressor', 'ring')]):
+        probes.append({'bearing': bearing, 'part': part,
+                       'orbit': rng.normal(scale=1e-5, size=(int(rng.integers(0, 41)), 2)),
+                       'position': rng.normal(scale=1e-5, size=2), 'c_inner': 2e-5,
+                       'c_outer': float('nan') if (k + seed) % 3 == 0 else 8e-5})
+    t = 0.123456789 * (seed + 1)
+    obj = bearing_markers(t, probes, scale=1000.0)
+    raw = bearing_markers_cdr(t, probes, scale=1000.0)
+    ref = serialize_message(obj)
+    assert len(raw) == msgdefs.cdr_length('visualization_msgs/msg/MarkerArray', ref)
+    assert deserialize_message(raw, MarkerArray) == deserialize_message(ref, MarkerArray)
+    assert len(obj.markers) >= 8

@@ -88,3 +88,73 @@ def float64_multi_array(dims, data, data_offset=0):
         parts.append(b'\x00' * ((-n) % 8))
         parts.append(values.tobytes())
     return b''.join(parts)
+
+
+class _Writer:
+    """Little-endian CDR after the encapsulation header: fields appended in order, each
+    aligned to its size counted from after the header.
+    """
+
+    def __init__(self):
+        self.parts = [_ENCAPSULATION]
+        self.n = 0
+
+    def pack(self, fmt, align, *values):
+        pad = (-self.n) % align
+        data = (b'\x00' * pad) + struct.pack('<' + fmt, *values)
+        self.parts.append(data)
+        self.n += len(data)
+
+    def string(self, text):
+        data = text.encode('utf-8') + b'\x00'
+        self.pack('I', 4, len(data))
+        self.parts.append(data)
+        self.n += len(data)
+
+    def doubles(self, values):
+        """A sequence of float64 structs (e.g. Point[]: (n, 3)), aligned to 8."""
+        values = np.ascontiguousarray(values, dtype='<f8')
+        self.pack('I', 4, values.shape[0] if values.ndim else 0)
+        if values.size:
+            pad = (-self.n) % 8
+            data = (b'\x00' * pad) + values.tobytes()
+            self.parts.append(data)
+            self.n += len(data)
+
+    def bytes(self):
+        return b''.join(self.parts)
+
+
+def marker_array(markers):
+    """visualization_msgs/MarkerArray of ADD markers with an identity orientation, no
+    lifetime, locked to their frames and without per-point colours, texture or mesh.
+
+    ``markers``: dicts with ``frame``, ``sec``, ``nanosec``, ``ns``, ``id``, ``type``,
+    ``position`` (3), ``scale`` (3), ``color`` (r, g, b, a) and ``points`` ((n, 3), n >= 0).
+    rclpy's conversion of one MarkerArray of the rig's 12 markers cost 1.1 ms per publish.
+    """
+    w = _Writer()
+    w.pack('I', 4, len(markers))
+    for m in markers:
+        w.pack('iI', 4, int(m['sec']), int(m['nanosec']))           # header
+        w.string(m['frame'])
+        w.string(m['ns'])
+        w.pack('iii', 4, int(m['id']), int(m['type']), 0)           # action ADD
+        w.pack('7d', 8, *(tuple(float(v) for v in m['position']) + (0.0, 0.0, 0.0, 1.0)))
+        w.pack('3d', 8, *(float(v) for v in m['scale']))
+        w.pack('4f', 4, *(float(v) for v in m['color']))
+        w.pack('iI?', 4, 0, 0, True)                                # lifetime, frame_locked
+        w.doubles(np.asarray(m['points'], dtype=float).reshape(-1, 3))
+        w.pack('I', 4, 0)                                           # colors
+        w.string('')                                                # texture_resource
+        w.pack('iI', 4, 0, 0)                                       # texture: header,
+        w.string('')
+        w.string('')                                                # format,
+        w.pack('I', 4, 0)                                           # data
+        w.pack('I', 4, 0)                                           # uv_coordinates
+        w.string('')                                                # text
+        w.string('')                                                # mesh_resource
+        w.string('')                                                # mesh_file: filename,
+        w.pack('I', 4, 0)                                           # data
+        w.pack('?', 1, False)                                       # use embedded materials
+    return w.bytes()

@@ -16,7 +16,7 @@ from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from turbo_rig.ros import topics
+from turbo_rig.ros import cdr, topics
 
 COLORS = {'journal': (0.12, 0.47, 0.71), 'ring': (1.0, 0.50, 0.05)}
 
@@ -27,37 +27,39 @@ def clearance_radius(part, c_inner, c_outer):
     return c_inner + co if part == 'journal' else co
 
 
-def _marker(ns, mid, kind, frame, stamp, scale_xyz, rgb, alpha=1.0):
-    m = Marker()
-    m.header.frame_id = frame
-    m.header.stamp = stamp
-    m.ns, m.id, m.type, m.action = ns, mid, kind, Marker.ADD
-    m.pose.orientation.w = 1.0
-    m.scale.x, m.scale.y, m.scale.z = scale_xyz
-    m.color = ColorRGBA(r=rgb[0], g=rgb[1], b=rgb[2], a=alpha)
-    m.frame_locked = True
-    return m
+def _spec(ns, mid, kind, frame, stamp, scale_xyz, rgb, alpha=1.0, position=(0.0, 0.0),
+          points=None):
+    """One marker as plain numbers (:func:`turbo_rig.ros.cdr.marker_array`'s fields)."""
+    return {'frame': frame, 'sec': stamp[0], 'nanosec': stamp[1], 'ns': ns, 'id': mid,
+            'type': kind, 'position': (float(position[0]), float(position[1]), 0.0),
+            'scale': scale_xyz, 'color': (rgb[0], rgb[1], rgb[2], alpha),
+            'points': np.zeros((0, 3)) if points is None else points}
 
 
-def _points(xy, scale):
-    return [Point(x=float(x) * scale, y=float(y) * scale, z=0.0) for x, y in xy]
+def _xyz(xy, scale):
+    """(n, 3) points in the marker frame: ``xy`` (m) times ``scale``, z = 0."""
+    out = np.zeros((len(xy), 3))
+    out[:, :2] = np.asarray(xy, dtype=float).reshape(-1, 2) * scale
+    return out
 
 
 @functools.lru_cache(maxsize=64)
 def _circle_points(radius, scale, n=73):
     """The clearance circle's points (the same in every chunk: built once)."""
     th = np.linspace(0.0, 2 * np.pi, n)
-    return _points(np.column_stack([radius * np.cos(th), radius * np.sin(th)]), scale)
+    pts = _xyz(np.column_stack([radius * np.cos(th), radius * np.sin(th)]), scale)
+    pts.setflags(write=False)
+    return pts
 
 
-def bearing_markers(t, probes, scale=1000.0):
-    """MarkerArray at sim time ``t`` (s).
+def marker_specs(t, probes, scale=1000.0):
+    """The markers at sim time ``t`` (s) as plain numbers, in their order in the array.
 
     ``probes``: list of dicts with ``bearing``, ``part``, ``orbit`` ((n, 2) m, the last
     revolution, may be empty), ``position`` ((2,) m), ``c_inner``, ``c_outer`` (m).
     """
-    stamp = topics.s_to_stamp(t, Marker().header.stamp)
-    arr = MarkerArray()
+    stamp = cdr.stamp_parts(t)
+    out = []
     for p in probes:
         frame = topics.frame_id(p['bearing'], p['part'])
         ns = '%s/%s' % (p['bearing'], p['part'])
@@ -66,17 +68,40 @@ def bearing_markers(t, probes, scale=1000.0):
         width = 0.01 * radius * scale            # line width: 1 % of the circle radius
         orbit = np.asarray(p['orbit'], dtype=float).reshape(-1, 2)
         if orbit.shape[0] >= 2:
-            m = _marker(ns, 0, Marker.LINE_STRIP, frame, stamp, (width, 0.0, 0.0), rgb)
-            m.points = _points(orbit, scale)
-            arr.markers.append(m)
+            out.append(_spec(ns, 0, Marker.LINE_STRIP, frame, stamp, (width, 0.0, 0.0), rgb,
+                             points=_xyz(orbit, scale)))
         d = 4 * width
-        m = _marker(ns, 1, Marker.SPHERE, frame, stamp, (d, d, d), rgb)
-        m.pose.position.x = float(p['position'][0]) * scale
-        m.pose.position.y = float(p['position'][1]) * scale
-        arr.markers.append(m)
+        out.append(_spec(ns, 1, Marker.SPHERE, frame, stamp, (d, d, d), rgb,
+                         position=(float(p['position'][0]) * scale,
+                                   float(p['position'][1]) * scale)))
         if radius > 0:
-            m = _marker(ns, 2, Marker.LINE_STRIP, frame, stamp, (0.5 * width, 0.0, 0.0), rgb,
-                        alpha=0.5)
-            m.points = _circle_points(float(radius), float(scale))
-            arr.markers.append(m)
+            out.append(_spec(ns, 2, Marker.LINE_STRIP, frame, stamp, (0.5 * width, 0.0, 0.0),
+                             rgb, alpha=0.5,
+                             points=_circle_points(float(radius), float(scale))))
+    return out
+
+
+def bearing_markers_cdr(t, probes, scale=1000.0):
+    """The MarkerArray of :func:`marker_specs` as CDR bytes, published raw (what the
+    simulator sends: 25 arrays per simulated second).
+    """
+    return cdr.marker_array(marker_specs(t, probes, scale))
+
+
+def bearing_markers(t, probes, scale=1000.0):
+    """The MarkerArray of :func:`marker_specs` as an rclpy message."""
+    arr = MarkerArray()
+    for sp in marker_specs(t, probes, scale):
+        m = Marker()
+        m.header.frame_id = sp['frame']
+        m.header.stamp.sec, m.header.stamp.nanosec = sp['sec'], sp['nanosec']
+        m.ns, m.id, m.type, m.action = sp['ns'], sp['id'], sp['type'], Marker.ADD
+        m.pose.position.x, m.pose.position.y, m.pose.position.z = sp['position']
+        m.pose.orientation.w = 1.0
+        m.scale.x, m.scale.y, m.scale.z = sp['scale']
+        m.color = ColorRGBA(r=sp['color'][0], g=sp['color'][1], b=sp['color'][2],
+                            a=sp['color'][3])
+        m.frame_locked = True
+        m.points = [Point(x=float(x), y=float(y), z=float(z)) for x, y, z in sp['points']]
+        arr.markers.append(m)
     return arr

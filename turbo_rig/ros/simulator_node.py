@@ -681,7 +681,7 @@ class SimulatorNode(QuietEndpoints, Node):
         times per simulated second (the first chunk's, then the first chunk at least
         1 / marker_rate later).
         """
-        from turbo_rig.ros.markers import bearing_markers
+        from turbo_rig.ros.markers import bearing_markers_cdr
         if self._marker_t is not None and \
                 r.t[-1] < self._marker_t + 1.0 / self.marker_rate - 1e-9:
             return
@@ -696,7 +696,7 @@ class SimulatorNode(QuietEndpoints, Node):
                                    'orbit': self._last_orbit.get(key, []),
                                    'c_inner': float(b.inner_clearance),
                                    'c_outer': float(b.outer_clearance)})
-        self.pub_markers.publish(bearing_markers(r.t[-1], probes, self.marker_scale))
+        self.pub_markers.publish(bearing_markers_cdr(r.t[-1], probes, self.marker_scale))
 
     def finish(self):
         """Stop the integration thread (called before the node is destroyed)."""

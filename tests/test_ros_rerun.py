@@ -196,3 +196,29 @@ def test_drawings_at_the_frame_rate_time_series_every_sample(tmp_path):
         view.orbits('turbine', 'journal', [0.01 * k], [strip])
     view.close()
     assert _rows(path0)['/rig/turbine/journal/orbit'] == 30
+
+
+def test_drawing_styles_are_static_and_each_frame_logs_its_points_alone(tmp_path):
+    """Every orbit and Poincare entity carries its colour and radius once, as static data,
+    and its frames the points alone (a style logged per frame cost 0.1 ms of 0.2-0.3 ms).
+    """
+    path = tmp_path / 'style.rrd'
+    view = RigView(PROBES, rrd_path=str(path), clearances=CLEARANCES, frame_period=0.0)
+    th = np.linspace(0, 2 * np.pi, 41)
+    view.orbits('turbine', 'journal', [0.0], [1e-5 * np.column_stack([np.cos(th),
+                                                                      np.sin(th)])])
+    for n in range(16):
+        view.poincare(0.001 * n, 'turbine', 'journal', 1e-6 * n, 0.0)
+    view.close()
+    lines = RrdReader(str(path)).store().summary().splitlines()
+    for entity, kind, points in (('orbit', 'LineStrips2D', 'strips'),
+                                 ('poincare', 'Points2D', 'positions')):
+        for b, part in PROBES:
+            rows = [ln for ln in lines if ln.startswith('/rig/%s/%s/%s ' % (b, part, entity))]
+            static = [ln for ln in rows if 'static=True' in ln]
+            assert len(static) == 1 and '%s:colors' % kind in static[0] and \
+                '%s:radii' % kind in static[0], rows
+        frames = [ln for ln in lines if ln.startswith('/rig/turbine/journal/%s ' % entity)
+                  and 'static=False' in ln]
+        assert frames and all('%s:%s' % (kind, points) in ln and ':colors' not in ln and
+                              ':radii' not in ln for ln in frames), frames

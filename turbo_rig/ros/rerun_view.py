@@ -171,6 +171,14 @@ class RigView:
             r.log('rig/%s/%s/subsync_ratio' % (b, p), rr.SeriesPoints(
                 names='%s %s' % (b, p), colors=[self.colors[(b, p)]], marker_sizes=3.0),
                 static=True)
+        for b, p in self.probes:
+            # the drawings' styles, static: each frame then logs its points alone (a
+            # colour and a radius logged with every frame cost 0.1 ms of its 0.2-0.3 ms)
+            r.log('rig/%s/%s/orbit' % (b, p), rr.LineStrips2D.from_fields(
+                colors=[self.colors[(b, p)]], radii=[0.15]), static=True)
+            r.log('rig/%s/%s/poincare' % (b, p), rr.Points2D.from_fields(
+                colors=[tuple(int(0.6 * c) for c in self.colors[(b, p)])],   # darker
+                radii=[0.4]), static=True)
         for b in {b for b, _ in self.probes}:
             self._clearance_and_axes(b)
 
@@ -255,10 +263,7 @@ class RigView:
         # strip converts several times faster than ten)
         xy = np.concatenate([strips[0]] + [s[1:] for s in strips[1:]])
         pts = np.column_stack([xy[:, 0] * UM, -xy[:, 1] * UM])      # y up
-        self.rec.log('rig/%s/%s/orbit' % (bearing, part),
-                     rr.LineStrips2D([pts], colors=[self.colors.get((bearing, part),
-                                                                    PALETTE[0])],
-                                     radii=[0.15]))
+        self.rec.log('rig/%s/%s/orbit' % (bearing, part), rr.LineStrips2D([pts]))
 
     def poincare(self, t, bearing, part, x, y):
         """Once-per-revolution sample (m); the last ``poincare_keep`` points are shown.
@@ -279,9 +284,7 @@ class RigView:
         if not self._poincare[key]:
             return
         self._t(self._pc_t[key])
-        color = tuple(int(0.6 * c) for c in self.colors.get(key, PALETTE[0]))   # darker
-        self.rec.log('rig/%s/%s/poincare' % key,
-                     rr.Points2D(np.array(self._poincare[key]), colors=[color], radii=[0.4]))
+        self.rec.log('rig/%s/%s/poincare' % key, rr.Points2D(np.array(self._poincare[key])))
 
     def spectrum(self, t, bearing, part, orders, amplitudes, speed=float('nan'), bar=True):
         """Amplitude (m) vs order -> bar chart (um; ``bar=False`` leaves it out: about 1 ms

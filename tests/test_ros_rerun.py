@@ -222,3 +222,21 @@ def test_drawing_styles_are_static_and_each_frame_logs_its_points_alone(tmp_path
                   and 'static=False' in ln]
         assert frames and all('%s:%s' % (kind, points) in ln and ':colors' not in ln and
                               ':radii' not in ln for ln in frames), frames
+
+
+@pytest.mark.parametrize('n', [1, 2, 7, 121, 1000])
+def test_bar_values_built_from_buffers_are_what_rerun_builds(n):
+    """The spectrum bars' fast path (``BarValues``: the TensorData arrow array from buffers)
+    is, value for value and type for type, the array ``rr.BarChart`` converts itself; the
+    view uses it only when its own check at start-up says so.
+    """
+    import rerun as rr
+
+    from turbo_rig.ros.rerun_view import BarValues
+    bars = BarValues()
+    assert bars.usable
+    v = np.random.default_rng(n).normal(size=n).astype(np.float32)
+    fast = rr.BarChart(bars(v)).values.as_arrow_array()
+    ref = rr.BarChart(v).values.as_arrow_array()
+    assert fast.type == ref.type and fast.equals(ref)
+    assert np.array_equal(fast[0]['buffer'].value.values.to_numpy(), v)

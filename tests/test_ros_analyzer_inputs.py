@@ -94,3 +94,47 @@ def test_keyphasor_blocks_replace_the_per_probe_topics(ros):  # noqa: F811
     blocks.publish(_kp_block([[0.0005] + [7e-6, 8e-6] * len(an.parts)], an.parts))
     assert ros.wait_for(lambda: all(an.core._kp_seen.get(k) == 4 for k in an.parts))
     assert ros.wait_for(lambda: per_probe.get_subscription_count() == 0)
+
+
+def test_poll_takes_a_chunks_messages_directly_keyphasors_first(ros, tmp_path):  # noqa: F811
+    """``AnalyzerNode.poll`` (called by ``common.run`` after every spin step) takes what
+    waits on the chunk-rate subscriptions without the executor: all of it, the keyphasor
+    block first and the waveform block last, whatever order they came in.
+    """
+    from rclpy.duration import Duration
+    from sensor_msgs.msg import JointState
+
+    from turbo_rig.ros.analyzer_node import AnalyzerNode
+    an = AnalyzerNode(context=ros.context, parameter_overrides=[
+        Parameter('config', value=CONFIG), Parameter('rrd', value=str(tmp_path / 'a.rrd'))])
+    ros.nodes.append(an)                    # destroyed at teardown, never spun
+    node = ros.node('feeder')
+    pubs = {name: node.create_publisher(t, topic, qos) for name, t, topic, qos in (
+        ('waveform', Float64MultiArray, topics.WAVEFORM, topics.BLOCKS),
+        ('ecc', Float64MultiArray, topics.ECCENTRICITY, topics.RELIABLE),
+        ('kp', Float64MultiArray, topics.KEYPHASORS, topics.BLOCKS),
+        ('speeds', JointState, topics.SPEEDS, topics.RELIABLE))}
+    assert ros.wait_for(lambda: all(p.get_subscription_count() > 0 for p in pubs.values()),
+                        timeout=30)
+    seen = []
+    wrapped = []
+    short = {topics.WAVEFORM: 'waveform', topics.ECCENTRICITY: 'ecc', topics.KEYPHASORS: 'kp',
+             topics.SPEEDS: 'speeds'}
+    for sub, cb in an._direct:
+        name = short.get(sub.topic_name, sub.topic_name)
+        wrapped.append((sub, lambda m, name=name, cb=cb: (seen.append(name), cb(m))))
+    an._direct = wrapped
+    row = [[0.001] + [1e-6, 2e-6] * len(an.parts)]
+    for _ in range(2):                      # in the reverse order of the takes
+        pubs['waveform'].publish(Float64MultiArray())
+        pubs['speeds'].publish(JointState(name=['shaft'], velocity=[3000.0]))
+        pubs['ecc'].publish(Float64MultiArray(data=[0.1, 0.2]))
+        pubs['kp'].publish(_kp_block(row, an.parts))
+    for p in pubs.values():
+        assert p.wait_for_all_acked(Duration(seconds=30))
+    an.poll()
+    assert seen == ['kp', 'kp', 'ecc', 'ecc', 'speeds', 'speeds', 'waveform', 'waveform'], seen
+    assert all(an.core._kp_seen.get(k) == 1 for k in an.parts)   # the node's own callback
+    assert an.n_blocks == 2                 # empty blocks: taken in, rejected as unreadable
+    an.poll()
+    assert len(seen) == 8                   # nothing left

@@ -166,12 +166,12 @@ class AnalyzerNode(QuietEndpoints, Node):
                                               topics.RELIABLE)
         self.pub_progress = self.create_publisher(Float64, topics.ANALYZER_PROGRESS,
                                                   topics.RELIABLE)
-        self.create_subscription(Float64MultiArray, topics.WAVEFORM, self._on_block,
-                                 topics.BLOCKS)
+        sub_block = self.create_subscription(Float64MultiArray, topics.WAVEFORM,
+                                             self._on_block, topics.BLOCKS)
         # keyphasor samples: one block per chunk (/rig/keyphasors); the per-probe topics only
         # until the first block comes (a bag recorded before the blocks existed)
-        self.create_subscription(Float64MultiArray, topics.KEYPHASORS, self._on_kp_block,
-                                 topics.BLOCKS)
+        sub_kp = self.create_subscription(Float64MultiArray, topics.KEYPHASORS,
+                                          self._on_kp_block, topics.BLOCKS)
         self._kp_subs = [self.create_subscription(
             PointStamped, topics.probe_topic(*key, 'keyphasor'),
             lambda m, k=key: self._on_kp(k, m), topics.PER_REV) for key in self.parts]
@@ -179,19 +179,24 @@ class AnalyzerNode(QuietEndpoints, Node):
         # rerun orbits: one revolution of the waveform's samples, phi from 2 pi k to 2 pi
         # (k + 1); a revolution's samples wait here until the next one starts
         self._orbit_carry = {}
-        self.create_subscription(Float64MultiArray, topics.ECCENTRICITY, self._on_ecc,
-                                 topics.RELIABLE)
+        sub_ecc = self.create_subscription(Float64MultiArray, topics.ECCENTRICITY,
+                                           self._on_ecc, topics.RELIABLE)
         self.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._on_diag,
                                  topics.RELIABLE)
         self.create_subscription(Bool, topics.SWEEP_DONE, self._on_done, topics.LATCHED)
         # announced in finish(); created now so a recorder knows to wait for it
         self.pub_done = self.create_publisher(DiagnosticArray, topics.ANALYSIS_DONE,
                                               topics.LATCHED)
+        # taken directly in poll(), in this order, besides the executor's callbacks
+        self._direct = [(sub_kp, self._on_kp_block), (sub_ecc, self._on_ecc)]
         if self.view is not None:
-            self.create_subscription(JointState, topics.SPEEDS, self._on_speeds,
-                                     topics.RELIABLE)
-            self.create_subscription(JointState, topics.SPEED_SETPOINT, self._on_setpoint,
-                                     topics.RELIABLE)
+            self._direct += [
+                (self.create_subscription(JointState, topics.SPEEDS, self._on_speeds,
+                                          topics.RELIABLE), self._on_speeds),
+                (self.create_subscription(JointState, topics.SPEED_SETPOINT,
+                                          self._on_setpoint, topics.RELIABLE),
+                 self._on_setpoint)]
+        self._direct.append((sub_block, self._on_block))
         self.unstable = {b.name: set() for b in self.specs}
         self.contact = None
         self.events = []            # (bearing, OnsetEvent, t, at_end)
@@ -302,6 +307,22 @@ class AnalyzerNode(QuietEndpoints, Node):
 
     def _t_now(self):
         return self.get_clock().now().nanoseconds * 1e-9
+
+    def poll(self, limit=200):
+        """Take what waits on the chunk-rate subscriptions directly: a chunk's keyphasor
+        block, eccentricities, speeds and setpoints, then its waveform block (at most
+        ``limit`` per subscription and call). ``common.run`` calls this after every spin
+        step. The executor's ``spin_once`` rebuilds its wait set for each message it hands
+        to a callback (see ``RecorderNode.take_all``); here one wake-up takes all of a
+        chunk's messages.
+        """
+        for sub, callback in self._direct:
+            for _ in range(limit):
+                with sub.handle:
+                    got = sub.handle.take_message(sub.msg_type, sub.raw)
+                if got is None:
+                    break
+                callback(got[0])
 
     # ---------------------------------------------------------------- analysis
     def _outputs(self):

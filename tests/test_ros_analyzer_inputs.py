@@ -138,3 +138,8 @@ def test_poll_takes_a_chunks_messages_directly_keyphasors_first(ros, tmp_path): 
     assert an.n_blocks == 2                 # empty blocks: taken in, rejected as unreadable
     an.poll()
     assert len(seen) == 8                   # nothing left
+    # a block the executor hands over before the keyphasor block that came with it
+    pubs['kp'].publish(_kp_block([[0.002] + [1e-6, 2e-6] * len(an.parts)], an.parts))
+    assert pubs['kp'].wait_for_all_acked(Duration(seconds=30))
+    an._on_block(Float64MultiArray())
+    assert all(an.core._kp_seen.get(k) == 2 for k in an.parts) and an.n_blocks == 3

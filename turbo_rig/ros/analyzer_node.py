@@ -188,7 +188,8 @@ class AnalyzerNode(QuietEndpoints, Node):
         self.pub_done = self.create_publisher(DiagnosticArray, topics.ANALYSIS_DONE,
                                               topics.LATCHED)
         # taken directly in poll(), in this order, besides the executor's callbacks
-        self._direct = [(sub_kp, self._on_kp_block), (sub_ecc, self._on_ecc)]
+        self._kp_block = (sub_kp, self._on_kp_block)
+        self._direct = [self._kp_block, (sub_ecc, self._on_ecc)]
         if self.view is not None:
             self._direct += [
                 (self.create_subscription(JointState, topics.SPEEDS, self._on_speeds,
@@ -317,12 +318,16 @@ class AnalyzerNode(QuietEndpoints, Node):
         chunk's messages.
         """
         for sub, callback in self._direct:
-            for _ in range(limit):
-                with sub.handle:
-                    got = sub.handle.take_message(sub.msg_type, sub.raw)
-                if got is None:
-                    break
-                callback(got[0])
+            self._take(sub, callback, limit)
+
+    @staticmethod
+    def _take(sub, callback, limit):
+        for _ in range(limit):
+            with sub.handle:
+                got = sub.handle.take_message(sub.msg_type, sub.raw)
+            if got is None:
+                return
+            callback(got[0])
 
     # ---------------------------------------------------------------- analysis
     def _outputs(self):
@@ -351,6 +356,9 @@ class AnalyzerNode(QuietEndpoints, Node):
             self.pub_diag.publish(arr)
 
     def _on_block(self, msg):
+        # the keyphasor blocks that came with it first, also when the executor hands this
+        # block over before them: the window's motion type reads the chunk's keyphasors
+        self._take(*self._kp_block, limit=200)
         if not self._outputs_ready:
             self._wait_for_outputs()
         w0 = time.monotonic()

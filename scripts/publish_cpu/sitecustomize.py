@@ -9,7 +9,8 @@ $PUBLISH_CPU_DIR (default /tmp/publish_cpu)::
         --reduction 2
     cat /tmp/publish_cpu/*.txt
 
-Only processes started as ``python -m turbo_rig.ros.node NAME`` are instrumented.
+Only processes started as ``python -m turbo_rig.ros.node NAME`` are instrumented;
+``PUBLISH_CPU_TOP`` (default 8) topics per node are listed, the costliest first.
 """
 import atexit
 import os
@@ -43,7 +44,8 @@ if 'turbo_rig.ros.node' in _argv:
         ns = sum(s[1] for s in _stats.values())
         lines = ['%s: %d publishes, %.3f s thread CPU, %.1f us each'
                  % (_node, n, ns / 1e9, ns / 1e3 / max(n, 1))]
-        for topic, (k, t) in sorted(_stats.items(), key=lambda kv: -kv[1][1])[:int(os.environ.get('PUBLISH_CPU_TOP', '8'))]:
+        top = int(os.environ.get('PUBLISH_CPU_TOP', '8'))
+        for topic, (k, t) in sorted(_stats.items(), key=lambda kv: -kv[1][1])[:top]:
             lines.append('  %-48s %6d  %7.1f us' % (topic, k, t / 1e3 / k))
         with open(os.path.join(out, '%s_%d.txt' % (_node, os.getpid())), 'w') as f:
             f.write('\n'.join(lines) + '\n')

@@ -168,3 +168,25 @@ def test_bad_input_is_refused_in_one_line():
     w.start()
     with pytest.raises(ValueError, match='channel 7 is not registered'):
         w.add_message(7, 1, b'', 1)
+
+
+def test_a_chunk_that_does_not_compress_is_stored_as_it_is():
+    """Random bytes do not get smaller: that chunk is written without compression (an
+    MCAP checker warns about a compressed chunk that is not smaller), the others with zstd,
+    and every message reads back.
+    """
+    import os
+    buf = io.BytesIO()
+    w = McapWriter(buf, chunk_size=1000)
+    w.start()
+    ch = w.register_channel('/x', 'cdr', w.register_schema('s', 'ros2msg', b''))
+    noise, zeros = os.urandom(3000), bytes(3000)
+    for i, data in enumerate((noise, zeros)):
+        w.add_message(ch, 10 + i, data, 10 + i)
+    w.finish()
+    r = SeekingReader(io.BytesIO(buf.getvalue()), validate_crcs=True)
+    assert [ci.compression for ci in r.get_summary().chunk_indexes] == ['', 'zstd']
+    assert [m.data for _, _, m in r.iter_messages()] == [noise, zeros]
+    assert [m.data for _, _, m in NonSeekingReader(io.BytesIO(buf.getvalue()),
+                                                   validate_crcs=True).iter_messages()] == \
+        [noise, zeros]

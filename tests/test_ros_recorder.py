@@ -168,3 +168,38 @@ def test_the_bag_is_analysed_only_when_every_per_window_topic_is_complete():
     empty = SimpleNamespace(topics={}, count={}.get)
     assert RecorderNode._analysed(SimpleNamespace(_analysis={'windows': 0, 'events': 0},
                                                   writer=empty))
+
+
+def test_a_pass_writes_its_messages_in_the_order_they_came(ros, tmp_path):  # noqa: F811
+    """``take_all`` takes topic by topic but writes the pass in reception order: a bag read
+    as a stream (no sorting) has non-decreasing log times, and the two topics published
+    alternately come alternately.
+    """
+    from mcap.reader import NonSeekingReader
+    from rclpy.duration import Duration
+    bag = tmp_path / 'order'
+    rec = RecorderNode(context=ros.context, parameter_overrides=[
+        Parameter('bag', value=str(bag)), Parameter('discovery_period', value=0.05)])
+    ros.nodes.append(rec)                   # never spun: discovery and takes by hand
+    node = ros.node('pub')
+    p_a = node.create_publisher(Float64, topics.SWEEP_PROGRESS, topics.RELIABLE)
+    p_b = node.create_publisher(JointState, topics.SPEEDS, topics.RELIABLE)
+    assert ros.wait_for(lambda: (rec._discover(), topics.SPEEDS in rec.writer.topics and
+                                 topics.SWEEP_PROGRESS in rec.writer.topics)[1], timeout=20)
+    assert ros.wait_for(lambda: p_a.get_subscription_count() and p_b.get_subscription_count())
+    for i in range(20):
+        p_b.publish(JointState(name=['shaft'], velocity=[float(i)]))
+        time.sleep(0.002)
+        p_a.publish(Float64(data=float(i)))
+        time.sleep(0.002)
+    assert p_a.wait_for_all_acked(Duration(seconds=30)) and \
+        p_b.wait_for_all_acked(Duration(seconds=30))
+    assert rec.take_all() == 40
+    rec.finish()
+    path = next(bag.glob('*.mcap'))
+    with open(path, 'rb') as f:
+        rows = [(c.topic, m.log_time) for _, c, m in
+                NonSeekingReader(f).iter_messages(log_time_order=False)]
+    times = [t for _, t in rows]
+    assert times == sorted(times)
+    assert [tp for tp, _ in rows] == [topics.SPEEDS, topics.SWEEP_PROGRESS] * 20

@@ -16,7 +16,8 @@ mcap_ros2, ``rerun mcap check``, ``pymcap-cli doctor``):
 * schema and channel records go to the data section at once, outside any chunk, so a
   channel registered late survives a writer killed before its next chunk is out; they are
   repeated in the summary;
-* zstd at level 1 instead of 3 (:data:`ZSTD_LEVEL`);
+* zstd at level 1 instead of 3 (:data:`ZSTD_LEVEL`), and a chunk that does not get smaller
+  is stored uncompressed;
 * no data-section CRC (``DataEnd`` 0: "not computed", as ``mcap.writer.Writer`` by default).
 
 Chunks carry their uncompressed CRC, and the summary its CRC, as ``mcap.writer.Writer`` does.
@@ -157,12 +158,16 @@ class McapWriter:
         if not self._index:
             return
         records = bytes(self._chunk)
-        data = self._compress(records) if self._compress else records
+        data, compression = records, ''
+        if self._compress:
+            packed = self._compress(records)
+            if len(packed) < len(records):      # else stored as it is (checkers flag it)
+                data, compression = packed, self._compression
         chunk_start = self._stream.tell()
         _, chunk_length = self._write(Chunk(
             message_start_time=self._c_first, message_end_time=self._c_last,
             uncompressed_size=len(records), uncompressed_crc=zlib.crc32(records),
-            compression=self._compression, data=data))
+            compression=compression, data=data))
         index_start = self._stream.tell()
         offsets, parts, pos = {}, [], index_start
         for channel_id, pairs in self._index.items():
@@ -179,7 +184,7 @@ class McapWriter:
             message_start_time=self._c_first, message_end_time=self._c_last,
             chunk_start_offset=chunk_start, chunk_length=chunk_length,
             message_index_offsets=offsets, message_index_length=pos - index_start,
-            compression=self._compression, compressed_size=len(data),
+            compression=compression, compressed_size=len(data),
             uncompressed_size=len(records)))
         self._t_first = min(self._t_first, self._c_first)
         self._t_last = max(self._t_last, self._c_last)

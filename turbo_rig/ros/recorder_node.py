@@ -139,25 +139,31 @@ class RecorderNode(QuietEndpoints, Node):
         each message it hands to a callback (about 0.1 ms idle, 1.5 ms on a loaded machine);
         taking each subscription's queue directly costs a few microseconds per message, so
         a recorder this fast keeps up with 4,000 per-revolution messages per second. The
-        log time is the middleware's reception time, as rosbag2 records it.
+        log time is the middleware's reception time, as rosbag2 records it; the messages
+        of one pass are written in that order, not topic by topic (readers that stream a
+        bag see them as they came; ``pymcap-cli doctor`` counted 12,000 log times out of
+        order in a chunk of the main job's bag before).
         """
-        n = 0
+        got_all = []
         for topic, sub in list(self._subs.items()):
             if sub is None:
                 continue
             try:
                 with sub.handle:
-                    while n < limit:
+                    while len(got_all) < limit:
                         got = sub.handle.take_message(sub.msg_type, True)
                         if got is None:
                             break
-                        n += 1
-                        self._on_message(topic, got[0], got[1].get('received_timestamp'))
+                        got_all.append((got[1].get('received_timestamp') or 0, topic,
+                                        got[0]))
             except Exception:           # destroyed meanwhile (shutting down)
                 if self.context.ok():
                     raise
-                return n
-        return n
+                break
+        got_all.sort(key=lambda m: m[0])        # stable: a topic's own order is kept
+        for stamp, topic, data in got_all:
+            self._on_message(topic, data, stamp or None)
+        return len(got_all)
 
     def poll(self):
         """Take what is waiting (:meth:`take_all`); after a stop signal: done once no message

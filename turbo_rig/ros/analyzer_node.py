@@ -28,7 +28,8 @@ from std_msgs.msg import Bool, Float64, Float64MultiArray, String
 
 from turbo_rig.ros import cdr, topics
 from turbo_rig.ros.common import (QuietEndpoints, declare, flush_publishers, node_list,
-                                  resolve_config, run, set_sim_time, wait_matched)
+                                  resolve_config, run, set_sim_time, take_waiting,
+                                  wait_matched)
 
 OK, WARN, ERROR = b'\x00', b'\x01', b'\x02'
 
@@ -315,19 +316,11 @@ class AnalyzerNode(QuietEndpoints, Node):
         ``limit`` per subscription and call). ``common.run`` calls this after every spin
         step. The executor's ``spin_once`` rebuilds its wait set for each message it hands
         to a callback (see ``RecorderNode.take_all``); here one wake-up takes all of a
-        chunk's messages.
+        chunk's messages (:func:`common.take_waiting`).
         """
         for sub, callback in self._direct:
-            self._take(sub, callback, limit)
-
-    @staticmethod
-    def _take(sub, callback, limit):
-        for _ in range(limit):
-            with sub.handle:
-                got = sub.handle.take_message(sub.msg_type, sub.raw)
-            if got is None:
-                return
-            callback(got[0])
+            for msg, _ in take_waiting(sub, limit):
+                callback(msg)
 
     # ---------------------------------------------------------------- analysis
     def _outputs(self):
@@ -358,7 +351,9 @@ class AnalyzerNode(QuietEndpoints, Node):
     def _on_block(self, msg):
         # the keyphasor blocks that came with it first, also when the executor hands this
         # block over before them: the window's motion type reads the chunk's keyphasors
-        self._take(*self._kp_block, limit=200)
+        sub, on_kp_block = self._kp_block
+        for kp, _ in take_waiting(sub, 200):
+            on_kp_block(kp)
         if not self._outputs_ready:
             self._wait_for_outputs()
         w0 = time.monotonic()

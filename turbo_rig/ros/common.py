@@ -217,6 +217,23 @@ def flush_publishers(node, timeout=3.0):
     return True
 
 
+def take_waiting(sub, limit):
+    """Up to ``limit`` messages waiting on subscription ``sub``, taken without the executor:
+    [(message, info)] (message as bytes on a raw subscription; ``info`` holds the
+    middleware's ``received_timestamp``). The executor's ``spin_once`` rebuilds its wait set
+    for each message it hands to a callback (about 0.1 ms idle, 1.5 ms on a loaded
+    machine); a direct take costs a few microseconds.
+    """
+    out = []
+    with sub.handle:
+        while len(out) < limit:
+            got = sub.handle.take_message(sub.msg_type, sub.raw)
+            if got is None:
+                break
+            out.append(got)
+    return out
+
+
 def set_sim_time(kwargs, default=True):
     """Add ``use_sim_time`` to the parameter overrides unless the caller set it."""
     overrides = list(kwargs.pop('parameter_overrides', []) or [])

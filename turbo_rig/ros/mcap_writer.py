@@ -73,10 +73,7 @@ class McapWriter:
         self._chunk_indexes = []
         self._attachment_indexes = []
         self._metadata_indexes = []
-        self._counts = {}               # channel id -> messages written
-        self._n_messages = 0
-        self._t_first = _U64_MAX
-        self._t_last = 0
+        self._counts = {}               # channel id -> messages in the chunks written
         self._reset_chunk()
 
     def _reset_chunk(self):
@@ -178,7 +175,6 @@ class McapWriter:
             parts += (head, body)
             pos += len(head) + len(body)
             self._counts[channel_id] += len(pairs) // 2
-            self._n_messages += len(pairs) // 2
         self._stream.write(b''.join(parts))
         self._chunk_indexes.append(ChunkIndex(
             message_start_time=self._c_first, message_end_time=self._c_last,
@@ -186,8 +182,6 @@ class McapWriter:
             message_index_offsets=offsets, message_index_length=pos - index_start,
             compression=compression, compressed_size=len(data),
             uncompressed_size=len(records)))
-        self._t_first = min(self._t_first, self._c_first)
-        self._t_last = max(self._t_last, self._c_last)
         self._reset_chunk()
 
     def flush(self):
@@ -207,6 +201,7 @@ class McapWriter:
         summary_start = self._stream.tell()
         builder = RecordBuilder()
         groups = []
+        chunks = self._chunk_indexes
 
         def group(opcode, records):
             start = builder.count
@@ -218,15 +213,15 @@ class McapWriter:
         group(Opcode.SCHEMA, self._schemas)
         group(Opcode.CHANNEL, self._channels)
         group(Opcode.STATISTICS, [Statistics(
-            message_count=self._n_messages, schema_count=len(self._schemas),
+            message_count=sum(self._counts.values()), schema_count=len(self._schemas),
             channel_count=len(self._channels),
             attachment_count=len(self._attachment_indexes),
             metadata_count=len(self._metadata_indexes),
-            chunk_count=len(self._chunk_indexes),
-            message_start_time=self._t_first if self._n_messages else 0,
-            message_end_time=self._t_last if self._n_messages else 0,
+            chunk_count=len(chunks),
+            message_start_time=min((c.message_start_time for c in chunks), default=0),
+            message_end_time=max((c.message_end_time for c in chunks), default=0),
             channel_message_counts=dict(self._counts))])
-        group(Opcode.CHUNK_INDEX, self._chunk_indexes)
+        group(Opcode.CHUNK_INDEX, chunks)
         group(Opcode.ATTACHMENT_INDEX, self._attachment_indexes)
         group(Opcode.METADATA_INDEX, self._metadata_indexes)
         offset_start = summary_start + builder.count

@@ -189,6 +189,18 @@ def _append(ops, op):
         ops.append(op)
 
 
+def _element_ops(t):
+    """(skip operations, (align, size) or None) of one element of an array or sequence of
+    rosidl type ``t``: the pair when the element is one fixed run of a size its alignment
+    divides, so that elements follow each other unpadded.
+    """
+    sub = []
+    _slot_ops(t, sub)
+    if len(sub) == 1 and sub[0][0] == _FIXED and sub[0][2] % sub[0][1] == 0:
+        return tuple(sub), sub[0][1:]
+    return tuple(sub), None
+
+
 def _slot_ops(t, ops):
     """Append the skip operations of one value of rosidl type ``t`` to ``ops``."""
     from rosidl_parser import definition as d
@@ -204,21 +216,17 @@ def _slot_ops(t, ops):
         for op in _message_ops('%s/%s' % (t.namespaces[0], t.name)):
             _append(ops, op)
     elif isinstance(t, d.Array):
-        sub = []
-        _slot_ops(t.value_type, sub)
-        if len(sub) == 1 and sub[0][0] == _FIXED and sub[0][2] % sub[0][1] == 0:
-            # elements of a size their alignment divides follow each other unpadded
-            _append(ops, (_FIXED, sub[0][1], sub[0][2] * t.size))
+        sub, fixed = _element_ops(t.value_type)
+        if fixed:
+            _append(ops, (_FIXED, fixed[0], fixed[1] * t.size))
         else:
-            ops.append((_ARRAY, t.size, tuple(sub)))
+            ops.append((_ARRAY, t.size, sub))
     elif isinstance(t, d.AbstractSequence):
-        sub = []
-        _slot_ops(t.value_type, sub)
-        if len(sub) == 1 and sub[0][0] == _FIXED and sub[0][2] % sub[0][1] == 0:
-            # e.g. float64[], Point32[] (12 bytes aligned to 4), Point[] (24 aligned to 8)
-            ops.append((_FIXED_SEQ, sub[0][2], sub[0][1]))
+        sub, fixed = _element_ops(t.value_type)
+        if fixed:       # e.g. float64[], Point32[] (12 bytes aligned to 4), Point[] (24, 8)
+            ops.append((_FIXED_SEQ, fixed[1], fixed[0]))
         else:
-            ops.append((_SEQ, tuple(sub)))
+            ops.append((_SEQ, sub))
     else:
         raise TypeError('unsupported field type %r' % (t,))
 

@@ -18,7 +18,7 @@ from std_msgs.msg import Bool
 
 from turbo_rig.ros import topics
 from turbo_rig.ros.bag import BagWriter, qos_from_rclpy
-from turbo_rig.ros.common import QuietEndpoints, declare, resolve_config, run
+from turbo_rig.ros.common import QuietEndpoints, declare, resolve_config, run, take_waiting
 
 
 def default_bag_path():
@@ -135,10 +135,9 @@ class RecorderNode(QuietEndpoints, Node):
     def take_all(self, limit=2000):
         """Take and write every message waiting on any subscription (at most ``limit``).
 
-        The executor's ``spin_once`` rebuilds its wait set over all ~60 subscriptions for
-        each message it hands to a callback (about 0.1 ms idle, 1.5 ms on a loaded machine);
-        taking each subscription's queue directly costs a few microseconds per message, so
-        a recorder this fast keeps up with 4,000 per-revolution messages per second. The
+        Each subscription's queue is taken directly (:func:`common.take_waiting`), not
+        through the executor's wait set over all ~60 subscriptions, so a recorder this fast
+        keeps up with 4,000 per-revolution messages per second. The
         log time is the middleware's reception time, as rosbag2 records it; the messages
         of one pass are written in that order, not topic by topic (readers that stream a
         bag see them as they came; ``pymcap-cli doctor`` counted 12,000 log times out of
@@ -149,13 +148,8 @@ class RecorderNode(QuietEndpoints, Node):
             if sub is None:
                 continue
             try:
-                with sub.handle:
-                    while len(got_all) < limit:
-                        got = sub.handle.take_message(sub.msg_type, True)
-                        if got is None:
-                            break
-                        got_all.append((got[1].get('received_timestamp') or 0, topic,
-                                        got[0]))
+                got_all += [(info.get('received_timestamp') or 0, topic, data)
+                            for data, info in take_waiting(sub, limit - len(got_all))]
             except Exception:           # destroyed meanwhile (shutting down)
                 if self.context.ok():
                     raise

@@ -446,21 +446,20 @@ def features_from_orbits(speed, omega, fs, journal_xy, ring_xy, c_inner, c_outer
 class ReferenceAnalyzer(WindowAnalyzer):
     """The analyzer core with the window analysis of commit d96c5ab: one probe at a time."""
 
-    def _analyse(self, w, speed):
-        t = self._col_of(w, 't')
-        ph = self._col_of(w, 'phi')
-        fs = self.fs
+    def _analyse(self, w, speed, col, fs):
+        t = w[:, col['t']]
+        ph = w[:, col['phi']]
         res = WindowResult(float(t[0]), float(t[-1]), speed)
         for b in self.bearings:
             parts = ['journal'] + (['ring'] if b.has_ring else [])
             xy = {}
             for part in parts:
-                x = self._col_of(w, '%s/%s/x' % (b.name, part))
-                y = self._col_of(w, '%s/%s/y' % (b.name, part))
+                x = w[:, col['%s/%s/x' % (b.name, part)]]
+                y = w[:, col['%s/%s/y' % (b.name, part)]]
                 xy[part] = np.column_stack([x, y])
                 res.probes[(b.name, part)] = self._probe(x, y, ph, fs, speed, t, b.name, part)
             if b.has_ring:
-                spin = float(np.mean(self._col_of(w, '%s/ring/spin' % b.name)))
+                spin = float(np.mean(w[:, col['%s/ring/spin' % b.name]]))
                 rho = spin / speed if speed > 0 else float('nan')
                 motion = res.probes[(b.name, 'journal')].motion
                 feat = features_from_orbits(speed, speed, fs, xy['journal'], xy['ring'],

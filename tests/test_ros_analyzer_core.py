@@ -120,3 +120,128 @@ def test_failing_analysis_is_skipped(monkeypatch):
     assert core.windows == 0 and core.windows_skipped == len(core.skips) > 0
     assert core.skips[0].reason == ('analysis failed: ValueError: record shorter than one '
                                     'revolution')
+
+
+# ---------------------------------------------------------------- keyphasors and windows
+# (the main job's live verdict changed with the message timing: a window's motion type was
+# classified from the keyphasors that happened to be in when its waveform block came)
+
+def keyphasors(d):
+    """Every probe's keyphasor samples (bearing, part, t, x, y) of record(n) ``d``: the
+    revolutions t_k = 2 pi k / OMEGA, the orbit there in closed form.
+    """
+    k = np.arange(int(np.floor(d[-1, 1] / (2 * np.pi))) + 1)
+    tk = 2 * np.pi * k / OMEGA
+    out = []
+    for i, a in enumerate((1.0e-6, 1.5e-6)):
+        z = a * np.exp(1j * OMEGA * tk) + 2 * a * np.exp(0.45j * OMEGA * tk)
+        b = BEARINGS[i].name
+        out += [(b, p, t, s * zz.real, s * zz.imag) for t, zz in zip(tk, z)
+                for p, s in (('journal', 1.0), ('ring', 0.5))]
+    return sorted(out, key=lambda s: s[2])
+
+
+class CountingAnalyzer(WindowAnalyzer):
+    """Records, per analysed window and probe, how many keyphasors its motion type read."""
+
+    def __init__(self, *a, **kw):
+        super().__init__(*a, **kw)
+        self.kp_counts = []
+
+    def _motion(self, key, t):
+        self.kp_counts.append((key, float(t[-1]),
+                               len(self._keyphasors(key, t[0], t[-1] + 1e-9))))
+        return super()._motion(key, t)
+
+
+def feed_with_keyphasors(core, d, kps, waveform_first):
+    """Block by block, each with the keyphasors up to its last sample, these before the
+    block (the simulator's order) or after it (the waveform overtook them).
+    """
+    out, i = [], 0
+    for k in range(0, d.shape[0], BLOCK):
+        block = d[k:k + BLOCK]
+        mine = []
+        while i < len(kps) and kps[i][2] <= block[-1, 0]:
+            mine.append(kps[i])
+            i += 1
+        if waveform_first:
+            out += core.add_block(FS, NAMES, block)
+        for s in mine:
+            core.add_keyphasor(*s)
+        if not waveform_first:
+            out += core.add_block(FS, NAMES, block)
+    return out + core.flush()
+
+
+def test_a_window_waits_for_its_keyphasors_whatever_the_arrival_order():
+    d = record(8000)
+    kps = keyphasors(d)
+    first = CountingAnalyzer(BEARINGS, W, S)                       # keyphasors first
+    ref = feed_with_keyphasors(first, d, kps, waveform_first=False)
+    late = CountingAnalyzer(BEARINGS, W, S, keyphasor_wait=2)     # waveform first, waits
+    got = feed_with_keyphasors(late, d, kps, waveform_first=True)
+    racing = CountingAnalyzer(BEARINGS, W, S)                      # waveform first, no wait
+    feed_with_keyphasors(racing, d, kps, waveform_first=True)
+    # every window's keyphasors, counted in closed form from its time span
+    tk = np.array(sorted({s[2] for s in kps}))
+    for _, t1, n in first.kp_counts:
+        t0 = t1 - 2 * np.pi * W / OMEGA
+        assert abs(n - np.count_nonzero((tk > t0 - 2 / FS) & (tk <= t1 + 1e-9))) <= 1
+    assert len(ref) == len(got) == n_windows(d[-1, 1] - d[0, 1]) > 10
+    assert late.kp_counts == first.kp_counts
+    for a, b in zip(ref, got):
+        assert (a.t_start, a.t_end) == (b.t_start, b.t_end)
+        assert {k: p.motion for k, p in a.probes.items()} == \
+            {k: p.motion for k, p in b.probes.items()}
+        assert repr(a.features) == repr(b.features)
+    # without the wait the race is real: windows ending in a block missed its keyphasors
+    short = [c for c, r in zip(racing.kp_counts, first.kp_counts) if c[2] < r[2]]
+    assert len(short) > len(first.kp_counts) // 2
+
+
+def test_when_keyphasors_stop_a_window_goes_keyphasor_wait_blocks_late():
+    """Keyphasors for the first 2,000 samples only; without any a window goes at once."""
+    d = record(6000)
+    kps = [s for s in keyphasors(d) if s[2] < d[2000, 0]]
+    at_once = WindowAnalyzer(BEARINGS, W, S)
+    held = WindowAnalyzer(BEARINGS, W, S, keyphasor_wait=2)
+    no_kp = WindowAnalyzer(BEARINGS, W, S, keyphasor_wait=2)
+    now, later, plain = [], [], []
+    for k in range(0, d.shape[0], BLOCK):
+        if k < 2000:
+            for s in kps:
+                if d[k, 0] <= s[2] <= d[k + BLOCK - 1, 0]:
+                    at_once.add_keyphasor(*s)
+                    held.add_keyphasor(*s)
+        now.append([r.t_end for r in at_once.add_block(FS, NAMES, d[k:k + BLOCK])])
+        later.append([r.t_end for r in held.add_block(FS, NAMES, d[k:k + BLOCK])])
+        plain.append([r.t_end for r in no_kp.add_block(FS, NAMES, d[k:k + BLOCK])])
+    assert plain == now
+    # past the last keyphasor, what goes now is what went at once two blocks before
+    stop = 2000 // BLOCK
+    assert later[stop + 2:] == now[stop:-2]
+    assert [r.t_end for r in held.flush()] == now[-2] + now[-1]
+    assert sum(later[:stop + 2], []) == sum(now[:stop], [])
+    assert held.windows == at_once.windows == n_windows(d[-1, 1] - d[0, 1]) > 10
+    assert held.flush() == [] and repr(held.finish()) == repr(at_once.finish())
+
+
+def test_held_windows_keep_their_own_layout():
+    """A layout change restarts the windowing; windows held from before it are analysed
+    with the columns they were cut with (here the bearings swap columns).
+    """
+    d = record(3000)
+    perm = [0, 1, 2] + list(range(8, 13)) + list(range(3, 8))
+    ref = feed(WindowAnalyzer(BEARINGS, W, S), d[:2000])
+    held = WindowAnalyzer(BEARINGS, W, S, keyphasor_wait=5)
+    for s in keyphasors(d[:1]):             # keyphasors at t = 0 only: the windows wait
+        held.add_keyphasor(*s)
+    assert held.add_block(FS, NAMES, d[:2000]) == []
+    out = held.add_block(FS, [NAMES[i] for i in perm], d[2000:, perm]) + held.flush()
+    assert len(held.skips) == 1 and 'layout changed' in held.skips[0].reason
+    assert len(out) > len(ref) > 3
+    for a, b in zip(ref, out):
+        assert a.t_end == b.t_end
+        for key, pa in a.probes.items():
+            assert pa.sync_amplitude == b.probes[key].sync_amplitude

@@ -139,3 +139,33 @@ def test_rig_end_to_end(tmp_path):
     dw = (w_knots.max() - w_knots.min()) / 0.12 * step   # speed change over one step
     for a, b in zip(ev_live, ev_ref):
         assert abs(a[3] - b[3]) <= dw + 1e-6
+
+    # ---- a chunk's keyphasor block goes out before its waveform block, so it is received
+    # first (the bag's log times are the recorder's reception times). Until 2026-12-24 the
+    # waveform went first, and the analyzer classified a window's motion from the
+    # keyphasors that had come by then (in the main job 40 % of the windows differed)
+    kp_blocks = [(stamp, topics.parse_table(x)[1][:, 0]) for stamp, x in got[topics.KEYPHASORS]]
+    assert len(kp_blocks) == len(got[topics.WAVEFORM])
+    for (stamp_kp, t_kp), (stamp_w, x) in zip(kp_blocks, got[topics.WAVEFORM]):
+        t_w = topics.parse_waveform(x)[2][:, 0]
+        assert t_w[0] - 1.5 / FS <= t_kp.min() and t_kp.max() <= t_w[-1]
+        assert stamp_kp <= stamp_w
+
+    # ---- every window's motion type read all of its keyphasors: the live motions equal
+    # those of the recorded waveform blocks analysed with every keyphasor up to a block's
+    # end added before it (exact: the same samples through the same code)
+    kps = sorted((topics.stamp_to_s(x.header.stamp), b, part, x.point.x, x.point.y)
+                 for b, part in probes
+                 for _, x in got[topics.probe_topic(b, part, 'keyphasor')])
+    offline = WindowAnalyzer(bearing_specs(m), window_revs=W, step_revs=S)
+    windows, i = [], 0
+    for _, x in got[topics.WAVEFORM]:
+        fs, names_, data = topics.parse_waveform(x)
+        while i < len(kps) and kps[i][0] <= data[-1, 0] + 1e-9:
+            tk, b, part, kx, ky = kps[i]
+            offline.add_keyphasor(b, part, tk, kx, ky)
+            i += 1
+        windows += offline.add_block(fs, names_, data)
+    for b, part in probes:
+        live = [x.data for _, x in got[topics.analysis_topic(b, part, 'motion')]]
+        assert live == [w.probes[(b, part)].motion for w in windows], (b, part)

@@ -103,8 +103,9 @@ class WindowAnalyzer:
 
     def __init__(self, bearings, window_revs=32, step_revs=8, max_order=2.0,
                  onset_on=0.02, onset_off=0.01, min_points=MIN_POINTS, max_gap=1, motion_revs=None,
-                 skip_first=SKIP_FIRST, merge_within=MERGE_WITHIN):
+                 skip_first=SKIP_FIRST, merge_within=MERGE_WITHIN, keyphasor_wait=0):
         self.bearings = list(bearings)
+        self.keyphasor_wait = int(keyphasor_wait)
         self.window_revs = int(window_revs)
         self.step_revs = int(step_revs)
         self.max_order = float(max_order)
@@ -122,6 +123,10 @@ class WindowAnalyzer:
         self._kp = {}
         self._kp_seen = {}          # keyphasors ever added, per probe
         self._kp_descent = {}       # index (of all ever added) of the last one out of order
+        self._kp_last = {}          # time (s) of the keyphasor added last, per probe
+        self._keys = [(b.name, part) for b in self.bearings
+                      for part in ['journal'] + (['ring'] if b.has_ring else [])]
+        self._pending = []          # complete windows held for their keyphasors
         self.windows = 0
         self.skips = []             # every Skip, in order
         self.windows_skipped = 0
@@ -170,6 +175,7 @@ class WindowAnalyzer:
         if buf and not t >= buf[-1][0]:
             self._kp_descent[key] = seen        # the buffer is not in time order
         buf.append((t, x, y))
+        self._kp_last[key] = t
         self._kp_seen[key] = seen + 1
         del buf[:-KP_BUFFER]
 
@@ -182,8 +188,15 @@ class WindowAnalyzer:
             return buf[lo:bisect.bisect_right(buf, t1, lo=lo, key=_time)]
         return [s for s in buf if t0 <= s[0] <= t1]
 
-    def add_block(self, fs, names, data):
-        """Add a block; returns the list of :class:`WindowResult` completed by it.
+    def add_block(self, fs, names, data, _piece=False):
+        """Add a block; returns the list of :class:`WindowResult` it releases.
+
+        A window is analysed once it is complete and, with ``keyphasor_wait`` > 0, once
+        every probe that has keyphasors has one after the window's end (so its motion type
+        reads all of the window's keyphasors, whatever order the topics arrive in), or else
+        after ``keyphasor_wait`` more blocks (keyphasors that stopped coming);
+        :meth:`flush` analyses the windows still held. With 0 (a caller that adds a
+        chunk's keyphasors before its block) every complete window is analysed at once.
 
         Bad input never raises: it is recorded in :attr:`skips` (see the module docstring).
         """
@@ -214,13 +227,16 @@ class WindowAnalyzer:
             self._data = np.empty((0, len(names)))
         if not np.all(np.isfinite(data)):
             return self._skip_block(data, 'non-finite samples in the block')
+        if not _piece:
+            for held in self._pending:
+                held[2] += 1
         t = data[:, self._col['t']]
         dt = np.diff(t)
         cut = np.flatnonzero((dt > GAP_PERIODS / self.fs) | (dt <= 0)) + 1
         if cut.size:                      # a gap inside the block: analyse the pieces
             out = []
             for piece in np.split(data, cut):
-                out += self.add_block(fs, names, piece)
+                out += self.add_block(fs, names, piece, _piece=True)
             return out
         if self._data.shape[0]:
             jump = t[0] - self._data[-1, self._col['t']]
@@ -230,15 +246,12 @@ class WindowAnalyzer:
                 self._restart(data, 'gap of %.6g s in the waveform (blocks lost upstream)'
                               % jump, samples=int(round(jump * self.fs)) - 1)
         self._data = np.vstack([self._data, data])
-        out = []
         phi = self._data[:, self._col['phi']]
         two_pi = 2 * np.pi
         if self._next_end is None:
             self._next_end = phi[0] + two_pi * self.window_revs
         while phi[-1] >= self._next_end:
-            res = self._window(self._next_end - two_pi * self.window_revs, self._next_end)
-            if res is not None:
-                out.append(res)
+            self._window(self._next_end - two_pi * self.window_revs, self._next_end)
             self._next_end += two_pi * self.step_revs
             self._step_used = self.step_revs
         # drop what no future window needs
@@ -247,7 +260,7 @@ class WindowAnalyzer:
         k = np.searchsorted(phi, keep_from)
         if k > 0:
             self._data = self._data[k:]
-        return out
+        return self._release()
 
     def reject(self, reason):
         """Record input that could not even be read (e.g. a malformed message) as a Skip."""
@@ -300,8 +313,17 @@ class WindowAnalyzer:
             else np.empty((0, 0))
         self._next_end = None
 
+    def flush(self):
+        """Analyse the windows held for keyphasors; returns their :class:`WindowResult`."""
+        return self._release(everything=True)
+
     def finish(self):
-        """Close open instability intervals; returns [(bearing, OnsetEvent)]."""
+        """Close open instability intervals; returns [(bearing, OnsetEvent)].
+
+        Windows still held are analysed first (call :meth:`flush` before to have their
+        results).
+        """
+        self.flush()
         return self.verdict.finish()
 
     def intervals(self):
@@ -313,7 +335,7 @@ class WindowAnalyzer:
         return d[:, self._col[name]]
 
     def _window(self, phi0, phi1):
-        """Analyse the samples with phi0 <= phi < phi1; None (and a Skip) if impossible."""
+        """Hold the samples with phi0 <= phi < phi1 for analysis (a Skip if too short)."""
         d = self._data
         phi = self._col_of(d, 'phi')
         w = d[(phi >= phi0) & (phi < phi1)]
@@ -323,44 +345,64 @@ class WindowAnalyzer:
         if w.shape[0] < max(8, MIN_FILL * need):
             self._skip_window(t, 'short window: %d samples of the %.0f its %d revolutions '
                               'need' % (w.shape[0], need, self.window_revs))
-            return None
-        try:
-            res = self._analyse(w, speed)
-        except (ValueError, IndexError, ZeroDivisionError, FloatingPointError,
-                np.linalg.LinAlgError) as exc:
-            self._skip_window(t, 'analysis failed: %s: %s' % (type(exc).__name__, exc))
-            return None
-        self.windows += 1
-        return res
+            return
+        self._pending.append([w, speed, 0, self._col, self.fs])
+
+    def _keyphasors_in(self, t_end):
+        """Whether every probe with keyphasors has had one after ``t_end`` (s): the
+        keyphasors of a window ending there are all in (each probe's come in time order).
+        A stream without keyphasors has nothing to wait for.
+        """
+        last = self._kp_last
+        return all(last[key] > t_end + 1e-9 for key in self._keys if key in last)
+
+    def _release(self, everything=False):
+        """Analyse the held windows, in order, that may go; returns their results."""
+        out = []
+        while self._pending:
+            w, speed, waited, col, fs = self._pending[0]
+            if not (everything or waited >= self.keyphasor_wait or
+                    self._keyphasors_in(w[-1, col['t']])):
+                break
+            del self._pending[0]
+            try:
+                res = self._analyse(w, speed, col, fs)
+            except (ValueError, IndexError, ZeroDivisionError, FloatingPointError,
+                    np.linalg.LinAlgError) as exc:
+                self._skip_window(w[:, col['t']], 'analysis failed: %s: %s'
+                                  % (type(exc).__name__, exc))
+                continue
+            self.windows += 1
+            out.append(res)
+        return out
 
     def _skip_window(self, t, reason):
         t0, t1 = (float(t[0]), float(t[-1])) if t.size else (float('nan'), float('nan'))
         self.skips.append(Skip(t0, t1, 1, 0, reason))
         self.windows_skipped += 1
 
-    def _analyse(self, w, speed):
+    def _analyse(self, w, speed, col, fs):
         """All probes and films of the window at once (:func:`~turbo_rig.analysis.
         live_window.analyse_window`: shared fits and batched FFTs, equal to the
         one-probe-at-a-time functions to rounding).
         """
-        t = self._col_of(w, 't')
-        fs = self.fs
+        t = w[:, col['t']]
         res = WindowResult(float(t[0]), float(t[-1]), speed)
         keys, xy, films = [], [], []
         for b in self.bearings:
             for part in ['journal'] + (['ring'] if b.has_ring else []):
                 keys.append((b.name, part))
-                xy.append((self._col_of(w, '%s/%s/x' % (b.name, part)),
-                           self._col_of(w, '%s/%s/y' % (b.name, part))))
+                xy.append((w[:, col['%s/%s/x' % (b.name, part)]],
+                           w[:, col['%s/%s/y' % (b.name, part)]]))
         motions = [self._motion(k, t) for k in keys]
         for b in self.bearings:
             if b.has_ring:
-                spin = float(np.mean(self._col_of(w, '%s/ring/spin' % b.name)))
+                spin = float(np.mean(w[:, col['%s/ring/spin' % b.name]]))
                 j = keys.index((b.name, 'journal'))
                 films.append(FilmSpec(j, keys.index((b.name, 'ring')), b.c_inner, b.c_outer,
                                       spin / speed if speed > 0 else float('nan'),
                                       motions[j]))
-        probes, feats = analyse_window(fs, speed, self._col_of(w, 'phi'), xy, films,
+        probes, feats = analyse_window(fs, speed, w[:, col['phi']], xy, films,
                                        self.max_order)
         for key, pw, motion in zip(keys, probes, motions):
             pk = pw.subsync

@@ -2,7 +2,8 @@
 
 Subscribes the simulator's waveform blocks and keyphasor samples (reliable, deep queues: no
 block may be lost), analyses a window of ``window_revs`` revolutions every ``step_revs``
-(:mod:`turbo_rig.ros.analyzer_core` over :mod:`turbo_rig.analysis`), and publishes per probe
+(:mod:`turbo_rig.ros.analyzer_core` over :mod:`turbo_rig.analysis`) once the keyphasors up to
+its end are in (its motion type reads them), and publishes per probe
 ``/rig/analysis/<bearing>/<journal|ring>/...``, onset/clearance events of the inner and outer
 films on ``/rig/analysis/events`` (latched) and a DiagnosticStatus per bearing on
 ``/diagnostics``: OK, WARN while a film is unstable, ERROR on film contact. Optionally logs
@@ -32,6 +33,11 @@ from turbo_rig.ros.common import (QuietEndpoints, declare, flush_publishers, nod
                                   wait_matched)
 
 OK, WARN, ERROR = b'\x00', b'\x01', b'\x02'
+# waveform blocks a complete window waits, at most, for a keyphasor after its end on every
+# probe (the simulator publishes a chunk's keyphasor block before its waveform block, so a
+# window normally goes with the block that completes it or with the next one; keyphasors
+# that stop coming hold it two blocks; a stream without any is analysed at once)
+KEYPHASOR_WAIT = 2
 
 
 def event_text(bearing, ev, at_end=False):
@@ -138,9 +144,12 @@ class AnalyzerNode(QuietEndpoints, Node):
                                     on_set=lambda v: setattr(self, 'stop_on_done', v))
         self.model = build_model(load_config(cfg))
         self.specs = bearing_specs(self.model)
+        # a window waits for a keyphasor after its end on every probe, at most
+        # KEYPHASOR_WAIT more waveform blocks: its motion type (and so the film verdict)
+        # then reads all of its keyphasors, whatever order the topics arrive in
         self.core = WindowAnalyzer(self.specs, window_revs, step_revs, max_order, on, off,
                                    min_points, max_gap, skip_first=skip,
-                                   merge_within=merge)
+                                   merge_within=merge, keyphasor_wait=KEYPHASOR_WAIT)
         self.parts = []
         for b in self.specs:
             self.parts += [(b.name, 'journal')] + ([(b.name, 'ring')] if b.has_ring else [])
@@ -374,6 +383,15 @@ class AnalyzerNode(QuietEndpoints, Node):
             except Exception as exc:     # never die on one block: report it and go on
                 self.core.reject('analyzer error on block %d: %s: %s'
                                  % (self.n_blocks, type(exc).__name__, exc))
+        self._publish_windows(results, w0)
+        if self.view is not None:
+            self.view.flush()           # time series, one column each every few frames
+        if self.core.t_seen is not None:
+            self.pub_progress.publish(cdr.float64(self.core.t_seen))
+        for sk in self.core.skips[seen:]:
+            self._report_skip(sk)
+
+    def _publish_windows(self, results, w0):
         for res in results:
             try:
                 self._publish_window(res)
@@ -385,12 +403,6 @@ class AnalyzerNode(QuietEndpoints, Node):
                                         'far): %s: %s' % (res.t_end, self.publish_errors,
                                                           type(exc).__name__, exc))
             self.latency.append(time.monotonic() - w0)
-        if self.view is not None:
-            self.view.flush()           # time series, one column each every few frames
-        if self.core.t_seen is not None:
-            self.pub_progress.publish(cdr.float64(self.core.t_seen))
-        for sk in self.core.skips[seen:]:
-            self._report_skip(sk)
 
     def _report_skip(self, sk):
         """A skipped stretch of input: a log warning and a WARN status on /diagnostics."""
@@ -524,6 +536,12 @@ class AnalyzerNode(QuietEndpoints, Node):
         if getattr(self, '_finished', False):
             return
         self._finished = True
+        held = self.core.flush()        # the windows still waiting for keyphasors
+        if held and self.context.ok():
+            try:
+                self._publish_windows(held, time.monotonic())
+            except Exception:           # shut down meanwhile: the verdict has them
+                pass
         t = self._t_now()
         for bearing, ev in self.core.finish():
             try:

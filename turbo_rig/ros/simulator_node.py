@@ -586,6 +586,9 @@ class SimulatorNode(QuietEndpoints, Node):
         if n == 0:
             return
         sel = np.flatnonzero(r.is_sample)
+        # the chunk's keyphasors before its waveform: the analyzer classifies a window's
+        # motion from them (the topics share the publisher's shared-memory port, in order)
+        self._publish_keyphasor_block(r)
         # waveform block (uniform samples), labelled layout
         if sel.size:
             block = waveform_block(r, self.parts)
@@ -630,9 +633,28 @@ class SimulatorNode(QuietEndpoints, Node):
         self._publish_per_revolution(r)
         self._publish_markers(r)
 
+    def _publish_keyphasor_block(self, r):
+        """/rig/keyphasors: the chunk's keyphasor samples of every probe, one row per
+        revolution (for the analyzer); a revolution with a sample that is not finite is
+        left out.
+        """
+        rev = np.flatnonzero(r.is_rev)
+        if not rev.size:
+            return
+        cols, finite = [r.t[rev]], np.ones(rev.size, dtype=bool)
+        for key in self.parts:
+            xy = (r.journal if key[1] == 'journal' else r.ring)[key[0]][rev]
+            cols += [xy[:, 0], xy[:, 1]]
+            finite &= np.isfinite(xy).all(axis=1)
+        if finite.any():
+            block = np.column_stack(cols)[finite]
+            msg = Float64MultiArray()
+            topics.table_layout(msg, 'revolutions', block.shape[0], self.kp_channels)
+            msg.data = array.array('d', block.ravel().tobytes())
+            self.pub_kp_block.publish(msg)
+
     def _publish_per_revolution(self, r):
-        """Keyphasor samples and orbits of the chunk's revolutions, per probe, and the
-        chunk's keyphasor block (/rig/keyphasors, for the analyzer).
+        """Keyphasor samples and orbits of the chunk's revolutions, per probe.
 
         The messages are built as CDR bytes from the arrays (:mod:`turbo_rig.ros.cdr`) and
         published raw: 4,000 messages per simulated second at 30,000 rpm cost 5-10 times
@@ -644,7 +666,6 @@ class SimulatorNode(QuietEndpoints, Node):
         rev_pos = np.flatnonzero(r.is_rev[rows])          # positions in rows
         t_rev = r.t[rows[rev_pos]]
         stamps = [cdr.stamp_parts(t) for t in t_rev]
-        kp_cols, kp_finite = [t_rev], np.ones(rev_pos.size, dtype=bool)
         for key in self.parts:
             xy = (r.journal if key[1] == 'journal' else r.ring)[key[0]][rows]
             finite = np.isfinite(xy).all(axis=1)
@@ -666,15 +687,7 @@ class SimulatorNode(QuietEndpoints, Node):
                 buf = buf[-1:]
             seg = xy[start:]
             self._orbit_buf[key] = np.concatenate([buf, seg[finite[start:]]])
-            kp_cols += [xy[rev_pos, 0], xy[rev_pos, 1]]
-            kp_finite &= finite[rev_pos]
         self._revs += rev_pos.size
-        if rev_pos.size and kp_finite.any():
-            block = np.column_stack(kp_cols)[kp_finite]
-            msg = Float64MultiArray()
-            topics.table_layout(msg, 'revolutions', block.shape[0], self.kp_channels)
-            msg.data = array.array('d', block.ravel().tobytes())
-            self.pub_kp_block.publish(msg)
 
     def _publish_markers(self, r):
         """/rig/markers: the bearings at the end of the chunk, for RViz, ``marker_rate``

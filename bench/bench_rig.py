@@ -155,7 +155,9 @@ def main():
             nominal[topics.probe_topic(b, part, 'keyphasor')] = rev
             nominal[topics.analysis_topic(b, part, 'subsync_ratio')] = rev / anp['step_revs']
 
-    # latency: analysis output receive time - receive time of the last block before it
+    # latency: analysis output receive time - receive time of the last block before it (a
+    # window held for its keyphasors counts from the block that released it; the analyzer's
+    # exit line, in the rig log, counts from the block that completed it)
     last_block, lat, block_times = None, [], []
     for topic, _, t_log, _ in read_bag(out, topics=[topics.WAVEFORM, topics.AN + '/speed']):
         if topic == topics.WAVEFORM:
@@ -198,9 +200,10 @@ def main():
           'that; expected analysis windows = (revolutions - window_revs) / step_revs + 1)')
     if lat:
         lat = np.array(lat)
-        print('\n  latency block -> analyzer output: median %.1f ms, p90 %.1f ms, max %.1f ms '
-              '(%d windows)' % (1e3 * np.median(lat), 1e3 * np.percentile(lat, 90),
-                                1e3 * lat.max(), lat.size))
+        print('\n  latency last block -> analyzer output: median %.1f ms, p90 %.1f ms, '
+              'max %.1f ms (%d windows)' % (1e3 * np.median(lat),
+                                            1e3 * np.percentile(lat, 90), 1e3 * lat.max(),
+                                            lat.size))
     # messages lost: every topic with a nominal rate at its expected count
     short = []
     for topic, nom in sorted(nominal.items()):

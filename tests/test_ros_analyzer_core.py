@@ -190,6 +190,11 @@ def test_a_window_waits_for_its_keyphasors_whatever_the_arrival_order():
         assert abs(n - np.count_nonzero((tk > t0 - 2 / FS) & (tk <= t1 + 1e-9))) <= 1
     assert len(ref) == len(got) == n_windows(d[-1, 1] - d[0, 1]) > 10
     assert late.kp_counts == first.kp_counts
+    # a window waits for the next block at most (its keyphasors come with it), and its
+    # latency then runs from the block that completed it
+    assert {r.blocks_waited for r in ref} == {0}
+    assert {r.blocks_waited for r in got[:-2]} <= {0, 1} and \
+        any(r.blocks_waited == 1 for r in got)
     for a, b in zip(ref, got):
         assert (a.t_start, a.t_end) == (b.t_start, b.t_end)
         assert {k: p.motion for k, p in a.probes.items()} == \
@@ -207,7 +212,7 @@ def test_when_keyphasors_stop_a_window_goes_keyphasor_wait_blocks_late():
     at_once = WindowAnalyzer(BEARINGS, W, S)
     held = WindowAnalyzer(BEARINGS, W, S, keyphasor_wait=2)
     no_kp = WindowAnalyzer(BEARINGS, W, S, keyphasor_wait=2)
-    now, later, plain = [], [], []
+    now, later, plain, waited = [], [], [], []
     for k in range(0, d.shape[0], BLOCK):
         if k < 2000:
             for s in kps:
@@ -215,12 +220,15 @@ def test_when_keyphasors_stop_a_window_goes_keyphasor_wait_blocks_late():
                     at_once.add_keyphasor(*s)
                     held.add_keyphasor(*s)
         now.append([r.t_end for r in at_once.add_block(FS, NAMES, d[k:k + BLOCK])])
-        later.append([r.t_end for r in held.add_block(FS, NAMES, d[k:k + BLOCK])])
+        out = held.add_block(FS, NAMES, d[k:k + BLOCK])
+        later.append([r.t_end for r in out])
+        waited.append([r.blocks_waited for r in out])
         plain.append([r.t_end for r in no_kp.add_block(FS, NAMES, d[k:k + BLOCK])])
     assert plain == now
     # past the last keyphasor, what goes now is what went at once two blocks before
     stop = 2000 // BLOCK
     assert later[stop + 2:] == now[stop:-2]
+    assert set(sum(waited[stop + 2:], [])) == {2}
     assert [r.t_end for r in held.flush()] == now[-2] + now[-1]
     assert sum(later[:stop + 2], []) == sum(now[:stop], [])
     assert held.windows == at_once.windows == n_windows(d[-1, 1] - d[0, 1]) > 10

@@ -52,6 +52,7 @@ class WindowResult:
     probes: dict = field(default_factory=dict)      # (bearing, part) -> ProbeResult
     features: dict = field(default_factory=dict)    # bearing -> SpeedFeatures
     events: list = field(default_factory=list)      # (bearing, OnsetEvent)
+    blocks_waited: int = 0         # blocks added after the one that completed the window
 
 
 @dataclass
@@ -372,6 +373,7 @@ class WindowAnalyzer:
                 self._skip_window(w[:, col['t']], 'analysis failed: %s: %s'
                                   % (type(exc).__name__, exc))
                 continue
+            res.blocks_waited = waited
             self.windows += 1
             out.append(res)
         return out

@@ -212,6 +212,9 @@ class AnalyzerNode(QuietEndpoints, Node):
         self.contact = None
         self.events = []            # (bearing, OnsetEvent, t, at_end)
         self.latency = []           # wall seconds from block arrival to results out
+        # arrival (monotonic s) of the last blocks: a window's latency runs from the block
+        # that completed it, also when it waited for keyphasors
+        self._arrivals = collections.deque(maxlen=KEYPHASOR_WAIT + 2)
         self.n_blocks = 0
         self.publish_errors = 0
         self.done = False
@@ -367,6 +370,7 @@ class AnalyzerNode(QuietEndpoints, Node):
             self._wait_for_outputs()
         w0 = time.monotonic()
         self._last_block = w0
+        self._arrivals.append(w0)
         self.n_blocks += 1
         seen = len(self.core.skips)
         results = []
@@ -383,7 +387,7 @@ class AnalyzerNode(QuietEndpoints, Node):
             except Exception as exc:     # never die on one block: report it and go on
                 self.core.reject('analyzer error on block %d: %s: %s'
                                  % (self.n_blocks, type(exc).__name__, exc))
-        self._publish_windows(results, w0)
+        self._publish_windows(results)
         if self.view is not None:
             self.view.flush()           # time series, one column each every few frames
         if self.core.t_seen is not None:
@@ -391,7 +395,7 @@ class AnalyzerNode(QuietEndpoints, Node):
         for sk in self.core.skips[seen:]:
             self._report_skip(sk)
 
-    def _publish_windows(self, results, w0):
+    def _publish_windows(self, results, latency=True):
         for res in results:
             try:
                 self._publish_window(res)
@@ -402,7 +406,8 @@ class AnalyzerNode(QuietEndpoints, Node):
                 self.get_logger().error('window at t = %.4f s not fully published (%d so '
                                         'far): %s: %s' % (res.t_end, self.publish_errors,
                                                           type(exc).__name__, exc))
-            self.latency.append(time.monotonic() - w0)
+            if latency and res.blocks_waited < len(self._arrivals):
+                self.latency.append(time.monotonic() - self._arrivals[-1 - res.blocks_waited])
 
     def _report_skip(self, sk):
         """A skipped stretch of input: a log warning and a WARN status on /diagnostics."""
@@ -539,7 +544,7 @@ class AnalyzerNode(QuietEndpoints, Node):
         held = self.core.flush()        # the windows still waiting for keyphasors
         if held and self.context.ok():
             try:
-                self._publish_windows(held, time.monotonic())
+                self._publish_windows(held, latency=False)   # not a live latency
             except Exception:           # shut down meanwhile: the verdict has them
                 pass
         t = self._t_now()

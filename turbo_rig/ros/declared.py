@@ -12,7 +12,7 @@ import ast
 import importlib
 import importlib.util
 
-NODES = ('sweep', 'simulator', 'analyzer', 'recorder', 'player')
+from turbo_rig.ros.node import NODES  # noqa: F401 (the nodes, in the tables' order)
 
 
 def declared_calls(node):

@@ -13,7 +13,7 @@ from turbo_rig.ros import stop_signals
 
 #: node name -> its module, a fixed table: nothing named by input is imported
 MODULES = {name: 'turbo_rig.ros.%s_node' % name
-           for name in ('simulator', 'analyzer', 'sweep', 'recorder', 'player')}
+           for name in ('sweep', 'simulator', 'analyzer', 'recorder', 'player')}
 NODES = tuple(MODULES)
 
 

@@ -219,3 +219,37 @@ def test_marker_array_bytes_are_what_rclpy_serialises(seed):
     assert len(raw) == msgdefs.cdr_length('visualization_msgs/msg/MarkerArray', ref)
     assert deserialize_message(raw, MarkerArray) == deserialize_message(ref, MarkerArray)
     assert len(obj.markers) >= 8
+
+
+@pytest.mark.parametrize('seed', range(4))
+def test_diagnostic_array_bytes_are_what_rclpy_serialises(seed):
+    """The analyzer's per-window /diagnostics as CDR bytes: rclpy reads them back as the
+    message object it serialises, at the exact CDR length of its own bytes; names, messages
+    and values of every length mod 4 (each string realigns the next length), 0..3 statuses
+    and 0..5 values, the levels OK..STALE as bytes or ints.
+    """
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+
+    from turbo_rig.ros import msgdefs
+    rng = np.random.default_rng(seed)
+
+    def text():
+        return 'ab\u00e9c'[:int(rng.integers(0, 4))] + 'x' * int(rng.integers(0, 9))
+
+    statuses = []
+    for k in range(seed):
+        level = int(rng.integers(0, 4))
+        statuses.append((bytes([level]) if k % 2 else level, text(), text(), text(),
+                         [(text(), text()) for _ in range(int(rng.integers(0, 6)))]))
+    sec, ns = int(rng.integers(0, 2**31)), int(rng.integers(0, 10**9))
+    frame = text()
+    obj = DiagnosticArray()
+    obj.header.stamp.sec, obj.header.stamp.nanosec, obj.header.frame_id = sec, ns, frame
+    obj.status = [DiagnosticStatus(level=bytes([lv]) if isinstance(lv, int) else lv, name=n,
+                                   message=m, hardware_id=h,
+                                   values=[KeyValue(key=a, value=b) for a, b in v])
+                  for lv, n, m, h, v in statuses]
+    raw = cdr.diagnostic_array(sec, ns, statuses, frame_id=frame)
+    ref = serialize_message(obj)
+    assert len(raw) == msgdefs.cdr_length('diagnostic_msgs/msg/DiagnosticArray', ref)
+    assert deserialize_message(raw, DiagnosticArray) == obj

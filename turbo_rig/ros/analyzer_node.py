@@ -480,9 +480,9 @@ class AnalyzerNode(QuietEndpoints, Node):
             self.view.event(t, text, level)      # the level on the topic
 
     def _publish_status(self, res):
-        arr = DiagnosticArray()
-        if res is not None:
-            topics.s_to_stamp(res.t_end, arr.header.stamp)
+        """/diagnostics: one status per bearing, as CDR bytes (every window)."""
+        sec, ns = cdr.stamp_parts(res.t_end) if res is not None else (0, 0)
+        statuses = []
         for b in self.specs:
             films = sorted(self.unstable[b.name])
             if self.contact is not None:
@@ -500,11 +500,9 @@ class AnalyzerNode(QuietEndpoints, Node):
                                ('subsync_amplitude_m', '%.4g' % pj.subsync_amplitude),
                                ('sync_amplitude_m', '%.4g' % pj.sync_amplitude),
                                ('motion', pj.motion)]
-            arr.status.append(DiagnosticStatus(
-                level=level, name='turbo_rig/analyzer/%s' % b.name, message=msg,
-                hardware_id='turbo_rig_analyzer',
-                values=[KeyValue(key=k, value=v) for k, v in values]))
-        self.pub_diag.publish(arr)
+            statuses.append((level, 'turbo_rig/analyzer/%s' % b.name, msg,
+                             'turbo_rig_analyzer', values))
+        self.pub_diag.publish(cdr.diagnostic_array(sec, ns, statuses))
 
     def summary(self):
         """Onset intervals found so far: bearing -> film -> list of dicts (rad/s)."""

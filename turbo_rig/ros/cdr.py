@@ -125,6 +125,27 @@ class _Writer:
         return b''.join(self.parts)
 
 
+def diagnostic_array(sec, nanosec, statuses, frame_id=''):
+    """diagnostic_msgs/DiagnosticArray; ``statuses``: (level (a 1-byte bytes or an int),
+    name, message, hardware_id, [(key, value), ...]) tuples. rclpy's conversion of the
+    analyzer's two-status array cost about 200 us per window.
+    """
+    w = _Writer()
+    w.pack('iI', 4, int(sec), int(nanosec))
+    w.string(frame_id)
+    w.pack('I', 4, len(statuses))
+    for level, name, message, hardware_id, values in statuses:
+        w.pack('B', 1, level[0] if isinstance(level, bytes) else int(level))
+        w.string(name)
+        w.string(message)
+        w.string(hardware_id)
+        w.pack('I', 4, len(values))
+        for key, value in values:
+            w.string(key)
+            w.string(value)
+    return w.bytes()
+
+
 def marker_array(markers):
     """visualization_msgs/MarkerArray of ADD markers with an identity orientation, no
     lifetime, locked to their frames and without per-point colours, texture or mesh.

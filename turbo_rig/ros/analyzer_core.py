@@ -7,7 +7,10 @@ phasor, motion type from the keyphasor samples, film features and the streaming 
 detector with hysteresis), all probes and films of the window at once
 (:mod:`turbo_rig.analysis.live_window`: about 5 ms per window of 4 probes at 30,000 rpm and
 20 kHz, ``bench/bench_analyzer_window.py``). Used by the analyzer node and, unchanged, on a
-direct run of the dynamics engine (tests), so both go through the same analysis.
+direct run of the dynamics engine (tests), so both go through the same analysis. With
+``keyphasor_wait`` (the node: 2 blocks) a complete window waits until every probe has a
+keyphasor past its end, so its motion type does not depend on the order in which the
+keyphasor and waveform topics arrive (:meth:`WindowAnalyzer.add_block`).
 
 The verdict (:class:`~turbo_rig.analysis.onset_verdict.LiveIntervals`): an onset needs
 ``min_points`` consecutive unstable windows (default 3), the first ``skip_first`` windows

@@ -145,4 +145,5 @@ def test_the_launcher_refuses_an_unknown_node():
     p = subprocess.run([sys.executable, '-m', 'turbo_rig.ros.node', 'no_such_node'],
                        capture_output=True, text=True, timeout=60)
     assert p.returncode == 2
-    assert 'usage: python -m turbo_rig.ros.node {simulator,analyzer,sweep' in p.stderr
+    assert 'usage: python -m turbo_rig.ros.node {sweep,simulator,analyzer,recorder,player}' \
+        in p.stderr

@@ -143,3 +143,49 @@ def test_poll_takes_a_chunks_messages_directly_keyphasors_first(ros, tmp_path): 
     assert pubs['kp'].wait_for_all_acked(Duration(seconds=30))
     an._on_block(Float64MultiArray())
     assert all(an.core._kp_seen.get(k) == 2 for k in an.parts) and an.n_blocks == 3
+
+
+def test_a_window_whose_waveform_came_first_waits_for_its_keyphasors(ros):  # noqa: F811
+    """The node, fed each chunk's waveform block before its keyphasor block (the order the
+    simulator published them in until 2026-12-24), publishes the same motion types as the
+    windowing fed the keyphasors first, every window included (the last ones at finish).
+    """
+    from test_ros_analyzer_core import BLOCK, FS, NAMES, keyphasors, record
+
+    from turbo_rig.ros.analyzer_core import WindowAnalyzer
+    from turbo_rig.ros.analyzer_node import AnalyzerNode
+    an = AnalyzerNode(context=ros.context, parameter_overrides=[
+        Parameter('config', value=CONFIG)])
+    ros.nodes.append(an)                    # destroyed at teardown, never spun
+    published = []
+    publish = an._publish_window
+    an._publish_window = lambda res: (published.append(res), publish(res))
+    d = record(7800)        # a window ends in the last block: it goes out at finish
+    kps = keyphasors(d)
+    ref = WindowAnalyzer(an.specs, an.core.window_revs, an.core.step_revs)
+    expected, i = [], 0
+    for k in range(0, d.shape[0], BLOCK):
+        block = d[k:k + BLOCK]
+        mine = []
+        while i < len(kps) and kps[i][2] <= block[-1, 0]:
+            mine.append(kps[i])
+            i += 1
+        for s in mine:
+            ref.add_keyphasor(*s)
+        expected += ref.add_block(FS, NAMES, block)
+        wave = Float64MultiArray()
+        topics.waveform_layout(wave, block.shape[0], NAMES, FS)
+        wave.data = block.ravel().tolist()
+        an._on_block(wave)                                  # the waveform first
+        rows = sorted({s[2] for s in mine})
+        an._on_kp_block(_kp_block(
+            [[t] + [v for key in an.parts for s in mine if s[2] == t and s[:2] == key
+                    for v in s[3:]] for t in rows], an.parts))
+    before = len(published)
+    an.finish()
+    assert len(published) == len(expected) > 10 and len(published) > before
+    for got, want in zip(published, expected):
+        assert got.t_end == want.t_end
+        assert {k: p.motion for k, p in got.probes.items()} == \
+            {k: p.motion for k, p in want.probes.items()}
+    assert {p.motion for r in expected for p in r.probes.values()} != {'transient/unknown'}

@@ -154,17 +154,26 @@ class CountingAnalyzer(WindowAnalyzer):
         return super()._motion(key, t)
 
 
-def feed_with_keyphasors(core, d, kps, waveform_first):
-    """Block by block, each with the keyphasors up to its last sample, these before the
-    block (the simulator's order) or after it (the waveform overtook them).
+def chunks(d, kps):
+    """(block, its keyphasors): ``d`` in blocks of BLOCK samples, each with the keyphasor
+    samples (time-sorted ``kps``) after the previous block's last sample, up to its own.
     """
-    out, i = [], 0
+    i = 0
     for k in range(0, d.shape[0], BLOCK):
         block = d[k:k + BLOCK]
         mine = []
         while i < len(kps) and kps[i][2] <= block[-1, 0]:
             mine.append(kps[i])
             i += 1
+        yield block, mine
+
+
+def feed_with_keyphasors(core, d, kps, waveform_first):
+    """Block by block, each with the keyphasors up to its last sample, these before the
+    block (the simulator's order) or after it (the waveform overtook them).
+    """
+    out = []
+    for block, mine in chunks(d, kps):
         if waveform_first:
             out += core.add_block(FS, NAMES, block)
         for s in mine:

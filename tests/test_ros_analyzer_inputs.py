@@ -150,7 +150,7 @@ def test_a_window_whose_waveform_came_first_waits_for_its_keyphasors(ros):  # no
     simulator published them in until 2026-12-24), publishes the same motion types as the
     windowing fed the keyphasors first, every window included (the last ones at finish).
     """
-    from test_ros_analyzer_core import BLOCK, FS, NAMES, keyphasors, record
+    from test_ros_analyzer_core import FS, NAMES, chunks, keyphasors, record
 
     from turbo_rig.ros.analyzer_core import WindowAnalyzer
     from turbo_rig.ros.analyzer_node import AnalyzerNode
@@ -163,13 +163,8 @@ def test_a_window_whose_waveform_came_first_waits_for_its_keyphasors(ros):  # no
     d = record(7800)        # a window ends in the last block: it goes out at finish
     kps = keyphasors(d)
     ref = WindowAnalyzer(an.specs, an.core.window_revs, an.core.step_revs)
-    expected, i = [], 0
-    for k in range(0, d.shape[0], BLOCK):
-        block = d[k:k + BLOCK]
-        mine = []
-        while i < len(kps) and kps[i][2] <= block[-1, 0]:
-            mine.append(kps[i])
-            i += 1
+    expected = []
+    for block, mine in chunks(d, kps):
         for s in mine:
             ref.add_keyphasor(*s)
         expected += ref.add_block(FS, NAMES, block)

@@ -144,9 +144,6 @@ class AnalyzerNode(QuietEndpoints, Node):
                                     on_set=lambda v: setattr(self, 'stop_on_done', v))
         self.model = build_model(load_config(cfg))
         self.specs = bearing_specs(self.model)
-        # a window waits for a keyphasor after its end on every probe, at most
-        # KEYPHASOR_WAIT more waveform blocks: its motion type (and so the film verdict)
-        # then reads all of its keyphasors, whatever order the topics arrive in
         self.core = WindowAnalyzer(self.specs, window_revs, step_revs, max_order, on, off,
                                    min_points, max_gap, skip_first=skip,
                                    merge_within=merge, keyphasor_wait=KEYPHASOR_WAIT)
@@ -212,14 +209,14 @@ class AnalyzerNode(QuietEndpoints, Node):
         self.contact = None
         self.events = []            # (bearing, OnsetEvent, t, at_end)
         self.latency = []           # wall seconds from block arrival to results out
-        # arrival (monotonic s) of the last blocks: a window's latency runs from the block
-        # that completed it, also when it waited for keyphasors
-        self._arrivals = collections.deque(maxlen=KEYPHASOR_WAIT + 2)
+        # the node's start, then the arrival of each block (monotonic s), the last few: a
+        # window's latency runs from the block that completed it, also when it waited for
+        # keyphasors, and the run is done a while after the last one
+        self._arrivals = collections.deque([time.monotonic()], maxlen=KEYPHASOR_WAIT + 2)
         self.n_blocks = 0
         self.publish_errors = 0
         self.done = False
         self._done_at = None
-        self._last_block = time.monotonic()
         self.create_timer(0.5, self._check_done,
                           clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info('analyzer ready: %d probes, window %d revolutions every %d'
@@ -316,7 +313,7 @@ class AnalyzerNode(QuietEndpoints, Node):
 
     def _check_done(self):
         if self.stop_on_done and self._done_at is not None and \
-                time.monotonic() - self._last_block > 1.0:
+                time.monotonic() - self._arrivals[-1] > 1.0:
             self.done = True
 
     def _t_now(self):
@@ -368,9 +365,7 @@ class AnalyzerNode(QuietEndpoints, Node):
             on_kp_block(kp)
         if not self._outputs_ready:
             self._wait_for_outputs()
-        w0 = time.monotonic()
-        self._last_block = w0
-        self._arrivals.append(w0)
+        self._arrivals.append(time.monotonic())
         self.n_blocks += 1
         seen = len(self.core.skips)
         results = []

@@ -52,6 +52,29 @@ def test_contiguous_record_gives_every_window():
     assert all(abs(r.probes[('turbine', 'journal')].subsync_ratio - 0.45) < 0.02 for r in res)
 
 
+@pytest.mark.parametrize('ulps', [-2, 0, 2])
+def test_a_sample_on_a_window_boundary_ends_that_window(ulps):
+    """The last sample of a run sits on a window's end (the simulator's 8.000 s sample at
+    500 rev/s): that window is analysed whichever way its angle rounded, and every window
+    holds the same samples. bench_rig --duration 8 lost the last of 497 windows.
+    """
+    spr = 40                                   # samples per revolution, exactly
+    n = spr * (W + 5 * S) + 1                  # the last sample ends window 6
+    d = record(n)
+    d[:, 1] = np.arange(n) * (2 * np.pi / spr)
+    end = 2 * np.pi * (W + 5 * S)
+    last = end
+    for _ in range(abs(ulps)):
+        last = np.nextafter(last, np.inf if ulps > 0 else -np.inf)
+    d[-1, 1] = last
+    core = WindowAnalyzer(BEARINGS, W, S)
+    res = feed(core, d) + core.flush()
+    assert len(res) == 6
+    for j, r in enumerate(res):
+        assert r.t_start == pytest.approx(j * S * spr / FS, abs=1e-12)
+        assert r.t_end == pytest.approx((j * S * spr + W * spr - 1) / FS, abs=1e-12)
+
+
 @pytest.mark.parametrize('lost', [(2000, 2400), (2000, 2001), (2003, 6000)])
 def test_gap_is_skipped_and_windowing_restarts(lost):
     """Samples [a, b) lost upstream (blocks dropped by a full queue): before the fix this

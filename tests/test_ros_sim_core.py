@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from turbo_rig.ros.sim_core import chunk_angle, revolution_times
+from turbo_rig.ros.sim_core import chunk_angle, chunk_end, revolution_times
 
 
 @pytest.mark.parametrize('w0, w1, chunk', [
@@ -29,6 +29,32 @@ def test_each_revolution_once_across_chunks(w0, w1, chunk):
     tk = np.array(times)
     assert np.allclose(w0 * tk + 0.5 * rate * tk * tk, 2 * np.pi * np.array(ks), atol=1e-7)
     assert np.all(np.diff(tk) > 0)
+
+
+@pytest.mark.parametrize('chunk, n', [(0.02, 400), (0.013, 1000), (1e-4, 30000)])
+def test_chunk_ends_stay_on_their_grid(chunk, n):
+    """k chunks end at k * chunk as rounded once, not at the drifting sum of k chunks.
+
+    The sum of 400 chunks of 0.02 s is 7.99999999999992 s: a run to 8.0 s then lost the
+    samples and the analysis window due at 8.0 s (bench_rig --duration 8).
+    """
+    t, total = 0.0, 0.0
+    for k in range(1, n + 1):
+        t = chunk_end(t, chunk)
+        assert t == k * chunk
+        total += chunk
+    assert abs(total - n * chunk) > 0.0      # what the old ends did: the sum drifts
+
+
+def test_a_chunk_off_its_grid_runs_to_a_grid_point():
+    """After a live change of the chunk, the run meets the new grid; no chunk is tiny."""
+    assert chunk_end(0.1, 0.03) == pytest.approx(0.12, abs=1e-15)      # 2/3 of a chunk
+    assert chunk_end(0.14, 0.03) == pytest.approx(0.18, abs=1e-15)     # 4/3 of a chunk
+    assert chunk_end(0.12 - 1e-9, 0.03) == pytest.approx(0.15, abs=1e-15)
+    for t in np.random.default_rng(1).uniform(0.0, 5.0, 200):
+        t1 = chunk_end(t, 0.03)
+        assert 0.5 * 0.03 <= t1 - t <= 1.5 * 0.03
+        assert abs(t1 / 0.03 - round(t1 / 0.03)) < 1e-9
 
 
 def test_bdf_chunks_follow_the_rosenbrock_trajectory():

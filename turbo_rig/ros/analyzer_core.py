@@ -84,6 +84,11 @@ MIN_POINTS = 3
 MERGE_WITHIN = 80.0
 # keyphasor samples kept per probe (8 s at 30,000 rpm; a window needs window_revs of them)
 KP_BUFFER = 4096
+# a window spans shaft angles [phi0, phi1) less PHI_TOL (rad): a sample that sits on a
+# window boundary to rounding (the run's last sample at 8.000 s ends a window exactly) is
+# the first of the next window, whichever way phi rounded. Samples are speed / fs apart
+# (5e-3 rad at 100 rad/s and 20 kHz): above 0.02 rad/s the shift moves no other sample.
+PHI_TOL = 1e-6
 
 
 @dataclass
@@ -254,7 +259,7 @@ class WindowAnalyzer:
         two_pi = 2 * np.pi
         if self._next_end is None:
             self._next_end = phi[0] + two_pi * self.window_revs
-        while phi[-1] >= self._next_end:
+        while phi[-1] >= self._next_end - PHI_TOL:
             self._window(self._next_end - two_pi * self.window_revs, self._next_end)
             self._next_end += two_pi * self.step_revs
             self._step_used = self.step_revs
@@ -339,10 +344,11 @@ class WindowAnalyzer:
         return d[:, self._col[name]]
 
     def _window(self, phi0, phi1):
-        """Hold the samples with phi0 <= phi < phi1 for analysis (a Skip if too short)."""
+        """Hold the samples with phi0 <= phi < phi1 (less PHI_TOL) for analysis (a Skip if
+        too short)."""
         d = self._data
         phi = self._col_of(d, 'phi')
-        w = d[(phi >= phi0) & (phi < phi1)]
+        w = d[(phi >= phi0 - PHI_TOL) & (phi < phi1 - PHI_TOL)]
         t = self._col_of(w, 't')
         speed = float(np.mean(self._col_of(w, 'speed'))) if w.shape[0] else 0.0
         need = (phi1 - phi0) / speed * self.fs if speed > 0 else np.inf

@@ -45,6 +45,18 @@ def revolution_times(t0, t1, phi0, w0, w1, tol=1e-9):
     return t0 + tau, ks
 
 
+def chunk_end(t, chunk):
+    """End time (s) of the chunk that starts at ``t`` (s): a multiple of ``chunk``.
+
+    Chunk ends sit on the grid k * chunk instead of accumulating ``t + chunk``: 400 chunks
+    of 0.02 s end at 8.0 s exactly, where the sum ends at 7.99999999999992 s and loses
+    the samples and the analysis window due at 8.0 s. A start on the grid (to rounding)
+    runs one chunk; a start off it (after a live change of ``chunk``) runs to the grid
+    point between 0.5 and 1.5 chunks away.
+    """
+    return float((np.floor(t / chunk + 0.5) + 1.0) * chunk)
+
+
 def chunk_angle(phi0, w0, w1, dt):
     """Shaft angle at the end of a chunk with the speed ramped linearly from w0 to w1."""
     return phi0 + 0.5 * (w0 + w1) * dt

@@ -31,7 +31,7 @@ from turbo_rig.config.schema import SOLVER_METHODS
 from turbo_rig.ros import cdr, topics
 from turbo_rig.ros.common import (QuietEndpoints, declare, flush_publishers, missing_subscribers,
                                   node_list, resolve_config, run, unmatched)
-from turbo_rig.ros.sim_core import waveform_block, waveform_channels
+from turbo_rig.ros.sim_core import chunk_end, waveform_block, waveform_channels
 
 OK, WARN, ERROR = b'\x00', b'\x01', b'\x02'
 # a setpoint stamped at most this far (s, sim time) ahead of the clock is a profile knot
@@ -415,7 +415,7 @@ class SimulatorNode(QuietEndpoints, Node):
                 if self._sweep_done and self.stop_on_done:
                     self.end_reason = 'sweep done'
                     break
-                t1 = c.t + self.chunk
+                t1 = chunk_end(c.t, self.chunk)
                 speed1, feed1 = self._setpoints(t1)
                 if self._sweep_done and self.stop_on_done:
                     self.end_reason = 'sweep done'

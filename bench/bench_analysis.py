@@ -3,7 +3,7 @@ Throughput of the analysis layer (the live analyzer's per-window budget).
 
 Run: .venv/bin/python bench/bench_analysis.py
 Prints the time per call for a window of 64 revolutions x 64 samples (4096 samples) and
-for motion classification on 64 and 512 Poincare samples.
+for motion classification on 32 (a live window), 64 and 512 Poincare samples.
 """
 import time
 
@@ -45,10 +45,13 @@ def main():
         ('classify_motion quasi-periodic (512)', lambda: motion.classify_motion(
             np.column_stack([np.cos(2 * np.pi * g * np.arange(512)),
                              np.sin(2 * np.pi * g * np.arange(512))]))),
+        ('classify_motion chaotic (32, a live window)', lambda: motion.classify_motion(
+            rng.standard_normal((32, 2)))),
+        ('zero_one_test (32, a live window)', lambda: motion.zero_one_test(rng.random(32))),
         ('zero_one_test (2000)', lambda: motion.zero_one_test(rng.random(2000))),
     ]
     for name, fn in rows:
-        print('%-40s %8.2f ms' % (name, 1e3 * timeit(fn)))
+        print('%-44s %8.2f ms' % (name, 1e3 * timeit(fn)))
 
 
 if __name__ == '__main__':

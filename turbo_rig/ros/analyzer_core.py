@@ -344,8 +344,10 @@ class WindowAnalyzer:
         return d[:, self._col[name]]
 
     def _window(self, phi0, phi1):
-        """Hold the samples with phi0 <= phi < phi1 (less PHI_TOL) for analysis (a Skip if
-        too short)."""
+        """Hold the samples with phi0 <= phi < phi1 (less PHI_TOL) for analysis.
+
+        A window with too few samples is a Skip.
+        """
         d = self._data
         phi = self._col_of(d, 'phi')
         w = d[(phi >= phi0 - PHI_TOL) & (phi < phi1 - PHI_TOL)]

@@ -417,50 +417,6 @@ def test_period2_orbit_keeps_its_film_when_the_ratio_crosses_the_dominance_facto
     assert [(iv.start, iv.end) for iv in res.inner] == [(2.25, 3.0)]
 
 
-def live_half_line_run(prev_order, pd_follow):
-    """The main job's compressor bearing near omega_bar 3.4 (replayed from its bag): its
-    period-2 line read 0.495 in 32-revolution windows (inside neither film's dominance,
-    inner by frequency), then an exact 0.498 at 0.175 C_i against 0.323 C_o.
-    """
-    det = on.OnsetDetector(min_points=2, pd_follow=pd_follow)
-    for s, q, ai, ao in ((3.16, prev_order, 0.20, 0.25), (3.30, prev_order, 0.182, 0.243),
-                         (3.45, 0.498, 0.175, 0.323)):
-        det.update(s, on.SpeedFeatures(s, inner=[on.FilmPeak(q, ai)],
-                                       outer=[on.FilmPeak(q, ao)], ring_ratio=0.25,
-                                       n_revs=32.0))
-    return det.components[-1][0], det
-
-
-def test_a_live_0p5x_line_keeps_the_film_of_the_same_line_read_off_0p5():
-    """A drifting 32-revolution window reads the period-2 orbit's line 0.005 off 0.5x: with
-    ``pd_follow`` (the live analyzer's setting) continuity follows it within the window's
-    resolution (1/32 order); without it (settled sweeps) the exact 0.5x is filed afresh by
-    its amplitude ratio (1.85 > 1.5: outer), which made the main job's compressor switch
-    to an 'outer-film' interval at omega_bar 3.446 while its turbine stayed inner.
-    """
-    c, det = live_half_line_run(0.495, pd_follow=True)
-    assert (c.film, c.by, c.order) == ('inner', 'continuity', 0.498)
-    assert det._st['inner']['state'] == 'unstable' and det._st['inner']['gap'] == []
-    assert det._st['outer']['run'] == []
-    c, det = live_half_line_run(0.495, pd_follow=False)
-    assert (c.film, c.by) == ('outer', 'amplitude')
-    # the outer film's run starts there and the inner film's has a gap (a film change)
-    assert det._st['outer']['run'][0][0] == 3.45 and det._st['inner']['gap']
-    # a line beyond the resolution (0.40, 0.1 order off) is another motion: no continuity
-    c, _ = live_half_line_run(0.40, pd_follow=True)
-    assert (c.film, c.by) == ('outer', 'amplitude')
-    # the tolerance is the record's resolution: 0.469 is within 1/32 of 0.5, 0.468 not
-    assert live_half_line_run(0.469, True)[0].by == 'continuity'
-    assert live_half_line_run(0.468, True)[0].by == 'amplitude'
-
-
-def test_the_live_analyzer_follows_the_0p5x_line_and_sweeps_do_not():
-    from turbo_rig.ros.analyzer_core import BearingSpec, WindowAnalyzer
-    core = WindowAnalyzer([BearingSpec('turbine', 2e-5, 8e-5, True)])
-    assert core.detectors['turbine'].pd_follow is True
-    assert on.OnsetDetector().pd_follow is False
-
-
 def test_narrow_genuine_period2_window_is_kept():
     # 90 deg phase difference: a period-2 window only 0.4 wide. On the 0.25 grid it holds
     # one speed ([5.3, 5.7] -> 5.5) or two ([5.1, 5.5] -> 5.25, 5.5): kept both ways

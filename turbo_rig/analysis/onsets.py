@@ -19,11 +19,6 @@ Film of a component (rules applied in this order, :func:`assign_components`)
    larger, else the inner film (the paper's period doubling is an inner-film phenomenon).
    A 0.5x line that continues the period-2 orbit of the previous speed keeps that speed's
    film (``by='continuity'``: the orbit does not change film because the ratio crosses 1.5).
-   In live run-up windows (``pd_follow``) the previous line need only be within the
-   record's frequency resolution of 0.5x (``max(combination_tol, 1 / n_revs)``, 1/32
-   order for a 32-revolution window): a drifting window reads the period-2 orbit's line
-   at 0.493-0.498 as often as at 0.5, and it is still the same motion. Settled sweep
-   records resolve an exact 0.5x to 1e-4, so there a line 0.005 off is another motion.
    The lines that the same instability makes go with it, whatever their own amplitude ratio:
    exact subharmonics m/8 (0.25x and 0.75x of period 4, m/8 of period 8) and 0.5 +- delta
    sideband pairs (``|q - 0.5| <= sideband_max``, both present, both weaker than the 0.5x
@@ -534,12 +529,9 @@ class OnsetDetector:
     skip records marked unsettled. skip_first : ignore the first updates (start-up
     transient of a live run). order_tol, dominance, combination_tol, sideband_max : see
     :func:`assign_components`. linear_tol : tolerance on the whirl ratio for the linear
-    check. pd_follow : a 0.5x line keeps the film of a previous line within the record's
-    resolution of 0.5x, not only of an exact one (module docstring, rule 1). Live windows:
-    keep ``confirm_by_motion`` and ``require_settled`` False (a run-up's windows drift by
-    design), confirm by ``min_points`` windows and turn ``pd_follow`` on; a sweep of
-    steady states (:func:`find_onsets`) turns the first two on and leaves ``pd_follow``
-    off.
+    check. Live windows: keep ``confirm_by_motion`` and ``require_settled`` False (a
+    run-up's windows drift by design) and confirm by ``min_points`` windows; a sweep of
+    steady states (:func:`find_onsets`) turns both on.
     ``update(speed, features)`` returns the events confirmed by this point; ``finish()``
     closes open intervals; ``intervals`` holds the finished :class:`Interval` per film;
     ``result()`` the :class:`OnsetResult`.
@@ -548,8 +540,7 @@ class OnsetDetector:
     def __init__(self, on=0.02, off=0.01, rel_on=None, min_points=2, max_gap=1,
                  order_tol=0.005, dominance=1.5, linear_tol=0.1, combination_tol=0.003,
                  confirm_by_motion=False, single_factor=2.0, single_dominance=2.0,
-                 require_settled=False, skip_first=0, merge_within=0.0, sideband_max=0.2,
-                 pd_follow=False):
+                 require_settled=False, skip_first=0, merge_within=0.0, sideband_max=0.2):
         if not (np.isfinite(on) and np.isfinite(off) and 0 < off <= on):
             raise ValueError('onset thresholds: need 0 < off <= on, got on=%r off=%r'
                              % (on, off))
@@ -562,7 +553,6 @@ class OnsetDetector:
         self.single_factor, self.single_dominance = single_factor, single_dominance
         self.require_settled, self.skip_first = bool(require_settled), int(skip_first)
         self.merge_within, self.sideband_max = float(merge_within), sideband_max
-        self.pd_follow = bool(pd_follow)
         self.intervals = {f: [] for f in FILMS}
         self.components, self.unsettled, self.skipped = [], [], []
         self._st = {f: self._fresh() for f in FILMS}
@@ -580,17 +570,12 @@ class OnsetDetector:
                                  self.combination_tol, self.sideband_max,
                                  pd_continues=pd_continues)
 
-    def _pd_film(self, n_revs=0.0):
-        """Film whose run ended at the previous speed on a 0.5x line (else None); with
-        ``pd_follow`` on a line within the resolution of ``n_revs`` revolutions of 0.5x.
-        """
-        tol = resolution_tolerance(n_revs, self.combination_tol) if self.pd_follow else -1.0
-
-        def on_half(c):
-            return c is not None and (c.period_doubling or abs(abs(c.order) - 0.5) <= tol)
+    def _pd_film(self):
+        """Film whose run ended at the previous speed on a 0.5x line (else None)."""
         films = [f for f in FILMS if self._st[f]['run'] and not self._st[f]['gap']
                  and self._st[f]['run'][-1][0] == self._last_speed
-                 and on_half(self._st[f]['run'][-1][1])]
+                 and self._st[f]['run'][-1][1] is not None
+                 and self._st[f]['run'][-1][1].period_doubling]
         return films[0] if len(films) == 1 else None
 
     def _active(self, film, comp, feat, unstable):
@@ -635,7 +620,7 @@ class OnsetDetector:
             self.unsettled.append(speed)
             self.components.append([])
             return []
-        comps = self.assign(features, self._pd_film(features.n_revs))
+        comps = self.assign(features, self._pd_film())
         self.components.append(comps)
         events = []
         for film in FILMS:

@@ -122,7 +122,7 @@ class WindowAnalyzer:
         self.verdict = LiveIntervals([b.name for b in self.bearings],
                                      merge_within=merge_within, on=onset_on, off=onset_off,
                                      min_points=min_points, max_gap=max_gap,
-                                     skip_first=skip_first, pd_follow=True)
+                                     skip_first=skip_first)
         self.detectors = self.verdict.detectors
         self.fs = None
         self.names = None

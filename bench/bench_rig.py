@@ -11,6 +11,7 @@ bag (recorder receive times). Not a test: it prints numbers.
 """
 import argparse
 import os
+import re
 import sys
 import tempfile
 import threading
@@ -89,6 +90,19 @@ def simulator_core_alone(rpm, waveform_rate, chunks=10, config=PAPER):
     for _ in range(chunks):
         core.step(core.t + dt, w, core.feed)
     return (time.process_time() - c0) / (chunks * dt)
+
+
+def analyzer_latency(log):
+    """The median latency (ms) of the analyzer's exit line in a run's ``rig.log``, or None:
+    from the block that completed each window, which the bag's reception times cannot tell.
+    """
+    try:
+        with open(log, encoding='utf-8', errors='replace') as f:
+            text = f.read()
+    except OSError:
+        return None
+    m = re.search(r'turbo-rig-analyzer: \d+ blocks, .*latency median ([0-9.]+) ms', text)
+    return float(m.group(1)) if m else None
 
 
 def main():
@@ -204,6 +218,11 @@ def main():
               'max %.1f ms (%d windows)' % (1e3 * np.median(lat),
                                             1e3 * np.percentile(lat, 90), 1e3 * lat.max(),
                                             lat.size))
+    own = analyzer_latency(os.path.join(out, 'rig.log'))
+    if own is not None:
+        print('  latency completing block -> analyzer output (the analyzer\'s exit line; a '
+              'window held for its keyphasors counts from the block that completed it): '
+              'median %.1f ms' % own)
     # messages lost: every topic with a nominal rate at its expected count
     short = []
     for topic, nom in sorted(nominal.items()):

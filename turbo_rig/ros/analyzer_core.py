@@ -401,12 +401,8 @@ class WindowAnalyzer:
         """
         t = w[:, col['t']]
         res = WindowResult(float(t[0]), float(t[-1]), speed)
-        keys, xy, films = [], [], []
-        for b in self.bearings:
-            for part in ['journal'] + (['ring'] if b.has_ring else []):
-                keys.append((b.name, part))
-                xy.append((w[:, col['%s/%s/x' % (b.name, part)]],
-                           w[:, col['%s/%s/y' % (b.name, part)]]))
+        keys, films = self._keys, []
+        xy = [(w[:, col['%s/%s/x' % key]], w[:, col['%s/%s/y' % key]]) for key in keys]
         motions = [self._motion(k, t) for k in keys]
         for b in self.bearings:
             if b.has_ring:

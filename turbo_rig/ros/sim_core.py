@@ -89,6 +89,10 @@ class ChunkResult:
     ecc_event: np.ndarray = field(default_factory=lambda: np.empty(0))
     nsteps: int = 0
 
+    def positions(self, name, part):
+        """The (k, 2) x, y track (m) of probe ``name``'s ``part``: 'journal' or 'ring'."""
+        return (self.journal if part == 'journal' else self.ring)[name]
+
 
 def waveform_channels(parts):
     """Channel names of the waveform block (``name[unit]``) for the probes ``parts``
@@ -110,7 +114,7 @@ def waveform_block(r, parts):
     sel = np.flatnonzero(r.is_sample)
     cols = [r.t[sel], r.phi[sel], r.speed[sel]]
     for name, part in parts:
-        xy = (r.journal if part == 'journal' else r.ring)[name][sel]
+        xy = r.positions(name, part)[sel]
         cols += [xy[:, 0], xy[:, 1]]
         if part == 'ring':
             cols.append(r.ring_speed[name][sel])

@@ -604,7 +604,7 @@ class SimulatorNode(QuietEndpoints, Node):
         for i in insp:
             sec, ns = cdr.stamp_parts(r.t[i])
             for key in self.parts:
-                xy = (r.journal if key[1] == 'journal' else r.ring)[key[0]][i]
+                xy = r.positions(*key)[i]
                 if np.all(np.isfinite(xy)):
                     self.pub_pos[key].publish(cdr.point_stamped(
                         sec, ns, topics.frame_id(*key), float(xy[0]), float(xy[1])))
@@ -643,7 +643,7 @@ class SimulatorNode(QuietEndpoints, Node):
             return
         cols, finite = [r.t[rev]], np.ones(rev.size, dtype=bool)
         for key in self.parts:
-            xy = (r.journal if key[1] == 'journal' else r.ring)[key[0]][rev]
+            xy = r.positions(*key)[rev]
             cols += [xy[:, 0], xy[:, 1]]
             finite &= np.isfinite(xy).all(axis=1)
         if finite.any():
@@ -667,7 +667,7 @@ class SimulatorNode(QuietEndpoints, Node):
         t_rev = r.t[rows[rev_pos]]
         stamps = [cdr.stamp_parts(t) for t in t_rev]
         for key in self.parts:
-            xy = (r.journal if key[1] == 'journal' else r.ring)[key[0]][rows]
+            xy = r.positions(*key)[rows]
             finite = np.isfinite(xy).all(axis=1)
             frame = topics.frame_id(*key)
             buf = self._orbit_buf.get(key, np.empty((0, 2)))
@@ -703,7 +703,7 @@ class SimulatorNode(QuietEndpoints, Node):
         for i, b in enumerate(self.core.bearings):
             name = self.core.probes[i]
             for key in [k for k in self.parts if k[0] == name]:
-                xy = (r.journal if key[1] == 'journal' else r.ring)[name][-1]
+                xy = r.positions(*key)[-1]
                 if np.all(np.isfinite(xy)):
                     probes.append({'bearing': name, 'part': key[1], 'position': xy,
                                    'orbit': self._last_orbit.get(key, []),

@@ -133,7 +133,8 @@ class WindowAnalyzer:
         self._kp_seen = {}          # keyphasors ever added, per probe
         self._kp_descent = {}       # index (of all ever added) of the last one out of order
         self._kp_last = {}          # time (s) of the keyphasor added last, per probe
-        self._keys = [(b.name, part) for b in self.bearings
+        #: (bearing, 'journal' | 'ring') of every probe, bearing by bearing
+        self.parts = [(b.name, part) for b in self.bearings
                       for part in ['journal'] + (['ring'] if b.has_ring else [])]
         self._pending = []          # complete windows held for their keyphasors
         self.windows = 0
@@ -366,7 +367,7 @@ class WindowAnalyzer:
         A stream without keyphasors has nothing to wait for.
         """
         last = self._kp_last
-        return all(last[key] > t_end + 1e-9 for key in self._keys if key in last)
+        return all(last[key] > t_end + 1e-9 for key in self.parts if key in last)
 
     def _release(self, everything=False):
         """Analyse the held windows, in order, that may go; returns their results."""
@@ -401,7 +402,7 @@ class WindowAnalyzer:
         """
         t = w[:, col['t']]
         res = WindowResult(float(t[0]), float(t[-1]), speed)
-        keys, films = self._keys, []
+        keys, films = self.parts, []
         xy = [(w[:, col['%s/%s/x' % key]], w[:, col['%s/%s/y' % key]]) for key in keys]
         motions = [self._motion(k, t) for k in keys]
         for b in self.bearings:

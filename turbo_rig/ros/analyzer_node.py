@@ -147,9 +147,7 @@ class AnalyzerNode(QuietEndpoints, Node):
         self.core = WindowAnalyzer(self.specs, window_revs, step_revs, max_order, on, off,
                                    min_points, max_gap, skip_first=skip,
                                    merge_within=merge, keyphasor_wait=KEYPHASOR_WAIT)
-        self.parts = []
-        for b in self.specs:
-            self.parts += [(b.name, 'journal')] + ([(b.name, 'ring')] if b.has_ring else [])
+        self.parts = list(self.core.parts)
         self.view = None
         if rrd or port:
             from turbo_rig.ros.rerun_view import RigView
